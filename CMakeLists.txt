@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(Interlock VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: DEM runs are useless in Debug except for debugging.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(INTERLOCK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(INTERLOCK_NATIVE "Tune for the build machine's CPU (-march=native)" OFF)
+option(INTERLOCK_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3)
+endif()
+# sqrt without the errno branch; IEEE semantics (NaN detection, determinism) are kept.
+add_compile_options(-fno-math-errno)
+if(INTERLOCK_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(INTERLOCK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(OpenMP REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+
+# Version and git revision baked into the binary for provenance.
+execute_process(COMMAND git rev-parse --short HEAD
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE INTERLOCK_GIT_REVISION
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT INTERLOCK_GIT_REVISION)
+  set(INTERLOCK_GIT_REVISION "unknown")
+endif()
+
+add_subdirectory(engine)
+add_subdirectory(study)
+
+if(INTERLOCK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

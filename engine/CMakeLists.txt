@@ -1,0 +1,13 @@
+# The DEM engine: a library that knows nothing of geogrids or studies.
+add_library(interlock_engine
+  bodies.cc
+  contact_properties.cc
+  format.cc
+  neighbor_search.cc
+  snapshot.cc
+  walls.cc
+  world.cc
+  world_step.cc
+)
+target_include_directories(interlock_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(interlock_engine PUBLIC OpenMP::OpenMP_CXX fmt::fmt)

@@ -1,0 +1,62 @@
+// ContactProperties: the parameters of PFC's linear contact model for one kind of contact.
+//
+// Itasca PFC 5.0 "Linear Model" (thesis Peralta 2016, §4.2, pp. 73-78): a normal spring that
+// carries no tension, an incremental shear spring bounded by Coulomb friction, and normal and
+// shear dashpots in parallel. The dashpot coefficients are given either as fractions of critical
+// damping (PFC's dp_nratio / dp_sratio: c = 2·beta·sqrt(m*·k), m* the contact's effective mass)
+// or as absolute coefficients in N·s/m (LIGGGHTS' absolute_damping), never both.
+#pragma once
+
+#include <string>
+
+namespace interlock {
+
+// PFC's dp_mode (Itasca, Linear Model, "Dashpot Force Update"): which dashpot forces are kept.
+enum class DashpotMode {
+  kFull = 0,              // normal and shear dashpots always active
+  kNoTension = 1,         // total normal force (spring + dashpot) clipped at zero: no pull
+  kShearOffWhenSliding = 2,  // shear dashpot switched off while the contact slips
+  kNoTensionShearOff = 3,    // both 1 and 2
+};
+
+enum class DampingInput {
+  kCriticalRatio,  // normal_damping / shear_damping are fractions of critical damping [-]
+  kAbsolute,       // normal_damping / shear_damping are viscous coefficients [N·s/m]
+};
+
+struct ContactProperties {
+  double normal_stiffness = 1.0e6;  // kn [N/m] of the contact (not of one piece)
+  double shear_stiffness = 0.5e6;   // ks [N/m]
+  double friction = 0.5;            // Coulomb coefficient mu [-]; slip when |Fs| > mu·Fn
+  DampingInput damping_input = DampingInput::kCriticalRatio;
+  double normal_damping = 0.0;  // beta_n [-] or c_n [N·s/m], see damping_input
+  double shear_damping = 0.0;   // beta_s [-] or c_s [N·s/m]
+  DashpotMode dashpot_mode = DashpotMode::kNoTension;
+
+  // Throws InputError naming `where` (e.g. "material 'gravel'") if a value is out of range.
+  void Validate(const std::string& where) const;
+};
+
+// The linear model's coefficients for one pair kind, precomputed once so that the inner loop
+// does no table look-ups beyond one index and no divisions.
+struct LinearCoefficients {
+  double kn = 0.0;             // normal stiffness [N/m]
+  double ks = 0.0;             // shear stiffness [N/m]
+  double friction = 0.0;       // mu [-]
+  double cn_absolute = 0.0;    // normal viscous coefficient [N·s/m] (absolute input)
+  double cn_per_sqrt_mass = 0.0;  // 2·beta_n·sqrt(kn): times sqrt(m*) gives c_n (ratio input)
+  double cs_absolute = 0.0;
+  double cs_per_sqrt_mass = 0.0;
+  bool no_tension = true;         // dashpot modes 1 and 3
+  bool shear_dashpot_off_when_sliding = false;  // modes 2 and 3
+
+  static LinearCoefficients From(const ContactProperties& p);
+  bool uses_effective_mass() const { return cn_per_sqrt_mass != 0.0 || cs_per_sqrt_mass != 0.0; }
+};
+
+// Properties for a contact between two different materials when no pair entry was given:
+// stiffnesses combine like two springs in series, scaled so that identical materials give back
+// their own value (k = 2·k1·k2/(k1+k2)); friction is the smaller one; damping the mean.
+ContactProperties MixContactProperties(const ContactProperties& a, const ContactProperties& b);
+
+}  // namespace interlock

@@ -1,0 +1,267 @@
+// Snapshots: the whole Model and State in one binary file, so that a run restored from it
+// continues bit for bit (the pair lists and their order are saved too, not rebuilt).
+//
+// Format: the magic "ILSNAP", a format version, then fields in a fixed order, each vector as a
+// 64-bit count followed by its raw elements (little-endian x86-64 layout). The study layer
+// stores these bytes inside its HDF5 files; the engine stays free of HDF5.
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+#include <type_traits>
+
+#include "engine/world.h"
+
+namespace interlock {
+namespace {
+
+constexpr char kMagic[8] = {'I', 'L', 'S', 'N', 'A', 'P', '\0', '\0'};
+constexpr std::uint32_t kVersion = 1;
+
+class Writer {
+ public:
+  explicit Writer(std::ostream& out) : out_(out) {}
+  template <typename T>
+  void Put(const T& value) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    out_.write(reinterpret_cast<const char*>(&value), sizeof(T));
+  }
+  template <typename T>
+  void Put(const std::vector<T>& values) {
+    Put<std::uint64_t>(values.size());
+    if constexpr (std::is_same_v<T, bool>) {
+      for (bool v : values) Put<std::uint8_t>(v);
+    } else {
+      out_.write(reinterpret_cast<const char*>(values.data()),
+                 static_cast<std::streamsize>(values.size() * sizeof(T)));
+    }
+  }
+  void Put(const std::string& s) {
+    Put<std::uint64_t>(s.size());
+    out_.write(s.data(), static_cast<std::streamsize>(s.size()));
+  }
+
+ private:
+  std::ostream& out_;
+};
+
+class Reader {
+ public:
+  Reader(std::istream& in, const std::string& path) : in_(in), path_(path) {}
+  template <typename T>
+  void Get(T& value) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    in_.read(reinterpret_cast<char*>(&value), sizeof(T));
+    Check();
+  }
+  template <typename T>
+  void Get(std::vector<T>& values) {
+    std::uint64_t n = 0;
+    Get(n);
+    if (n > (std::uint64_t{1} << 36)) Fail("implausible array length");
+    values.resize(n);
+    in_.read(reinterpret_cast<char*>(values.data()), static_cast<std::streamsize>(n * sizeof(T)));
+    Check();
+  }
+  void Get(std::string& s) {
+    std::uint64_t n = 0;
+    Get(n);
+    if (n > (1u << 20)) Fail("implausible string length");
+    s.resize(n);
+    in_.read(s.data(), static_cast<std::streamsize>(n));
+    Check();
+  }
+  [[noreturn]] void Fail(const std::string& why) {
+    throw std::runtime_error("snapshot '" + path_ + "' is not a valid Interlock snapshot: " + why);
+  }
+
+ private:
+  void Check() {
+    if (!in_) Fail("file ends early");
+  }
+  std::istream& in_;
+  std::string path_;
+};
+
+// One function lists the fields for both directions, so reading and writing cannot drift apart.
+template <typename IO, typename ModelT, typename StateT>
+void Fields(IO& io, ModelT& model, StateT& state) {
+  auto& o = model.options;
+  io.Field(o.time_step);
+  io.Field(o.time_step_safety);
+  io.Field(o.gravity);
+  io.Field(o.local_damping);
+  io.Field(o.mass_scale);
+  io.Field(o.skin);
+  io.Field(o.hierarchical_grid);
+  io.Field(o.spatial_sort);
+  io.Field(o.track_energy);
+  io.Field(o.threads);
+  io.Field(o.max_overlap_ratio);
+  io.Field(o.max_step_travel_ratio);
+  io.Materials(model.materials);
+  io.PairProperties(model.pair_properties);
+  io.Walls(model.walls);
+
+  io.Field(state.domain);
+  auto& b = state.bodies;
+  io.Field(b.position);
+  io.Field(b.velocity);
+  io.Field(b.angular_velocity);
+  io.Field(b.force);
+  io.Field(b.torque);
+  io.Field(b.radius);
+  io.Field(b.inv_mass);
+  io.Field(b.inv_inertia);
+  io.Field(b.mass);
+  io.Field(b.material);
+  io.Field(b.id);
+  io.Field(b.groups);
+  io.Field(b.applied_force);
+  io.Field(state.walls);
+  io.Field(state.pairs.first);
+  io.Field(state.pairs.second);
+  io.Field(state.pairs.image);
+  io.Field(state.pairs.shear);
+  io.Field(state.pairs.touching);
+  io.Field(state.pairs.start);
+  io.Field(state.wall_pairs.wall);
+  io.Field(state.wall_pairs.body);
+  io.Field(state.wall_pairs.shear);
+  io.Field(state.wall_pairs.touching);
+  io.Field(state.position_at_build);
+  io.Field(state.lists_valid);
+  io.Field(state.forces_valid);
+  io.Field(state.time);
+  io.Field(state.step);
+  io.Field(state.next_id);
+  io.Field(state.energy);
+}
+
+struct SaveIO {
+  Writer& w;
+  template <typename T>
+  void Field(const T& v) {
+    w.Put(v);
+  }
+  void Materials(const std::vector<Material>& materials) {
+    w.Put<std::uint64_t>(materials.size());
+    for (const Material& m : materials) {
+      w.Put(m.name);
+      w.Put(m.density);
+      w.Put(m.contact);
+    }
+  }
+  void PairProperties(const std::unordered_map<std::uint32_t, ContactProperties>& pairs) {
+    // Sorted by key so that the file does not depend on hash order.
+    std::vector<std::pair<std::uint32_t, ContactProperties>> sorted(pairs.begin(), pairs.end());
+    std::sort(sorted.begin(), sorted.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    w.Put<std::uint64_t>(sorted.size());
+    for (const auto& [key, props] : sorted) {
+      w.Put(key);
+      w.Put(props);
+    }
+  }
+  void Walls(const std::vector<WallSpec>& walls) {
+    w.Put<std::uint64_t>(walls.size());
+    for (const WallSpec& s : walls) {
+      w.Put(s.name);
+      w.Put(s.shape);
+      w.Put(s.point);
+      w.Put(s.normal);
+      w.Put(s.axis_u);
+      w.Put(s.axis_v);
+      w.Put(s.half_u);
+      w.Put(s.half_v);
+      w.Put(s.velocity);
+      w.Put(s.contact);
+    }
+  }
+};
+
+struct LoadIO {
+  Reader& r;
+  template <typename T>
+  void Field(T& v) {
+    r.Get(v);
+  }
+  void Materials(std::vector<Material>& materials) {
+    std::uint64_t n = 0;
+    r.Get(n);
+    if (n > 65535) r.Fail("too many materials");
+    materials.resize(n);
+    for (Material& m : materials) {
+      r.Get(m.name);
+      r.Get(m.density);
+      r.Get(m.contact);
+    }
+  }
+  void PairProperties(std::unordered_map<std::uint32_t, ContactProperties>& pairs) {
+    std::uint64_t n = 0;
+    r.Get(n);
+    if (n > (1u << 24)) r.Fail("too many pair entries");
+    for (std::uint64_t k = 0; k < n; ++k) {
+      std::uint32_t key = 0;
+      ContactProperties props;
+      r.Get(key);
+      r.Get(props);
+      pairs[key] = props;
+    }
+  }
+  void Walls(std::vector<WallSpec>& walls) {
+    std::uint64_t n = 0;
+    r.Get(n);
+    if (n > 65535) r.Fail("too many walls");
+    walls.resize(n);
+    for (WallSpec& s : walls) {
+      r.Get(s.name);
+      r.Get(s.shape);
+      r.Get(s.point);
+      r.Get(s.normal);
+      r.Get(s.axis_u);
+      r.Get(s.axis_v);
+      r.Get(s.half_u);
+      r.Get(s.half_v);
+      r.Get(s.velocity);
+      r.Get(s.contact);
+    }
+  }
+};
+
+}  // namespace
+
+void World::SaveSnapshot(const std::string& path) const {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error("cannot write snapshot '" + path + "'");
+  Writer w(out);
+  out.write(kMagic, sizeof(kMagic));
+  w.Put(kVersion);
+  SaveIO io{w};
+  Fields(io, model_, state_);
+  out.flush();
+  if (!out) throw std::runtime_error("writing snapshot '" + path + "' failed (disk full?)");
+}
+
+World World::LoadSnapshot(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open snapshot '" + path + "'");
+  Reader r(in, path);
+  char magic[8];
+  in.read(magic, sizeof(magic));
+  if (!in || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0) r.Fail("wrong magic number");
+  std::uint32_t version = 0;
+  r.Get(version);
+  if (version != kVersion) r.Fail("format version " + std::to_string(version));
+  Model model;
+  State state;
+  LoadIO io{r};
+  Fields(io, model, state);
+  World world(model.options, state.domain);
+  world.model_ = std::move(model);
+  world.state_ = std::move(state);
+  world.Prepare();
+  return world;
+}
+
+}  // namespace interlock

@@ -1,0 +1,505 @@
+// World: scene building, validation, neighbour-list rebuilds and observers. The per-step
+// stages are in world_step.cc.
+#include "engine/world.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "engine/error.h"
+#include "engine/format.h"
+
+namespace interlock {
+namespace {
+
+std::uint32_t PairKey(MaterialId a, MaterialId b) {
+  if (a > b) std::swap(a, b);
+  return static_cast<std::uint32_t>(a) * 65536u + b;
+}
+
+std::string BodyName(const Bodies& bodies, std::size_t slot) {
+  return "body " + std::to_string(bodies.id[slot]);
+}
+
+}  // namespace
+
+void WorldOptions::Validate() const {
+  auto check = [](bool ok, const char* name, double value, const char* rule) {
+    if (!ok) throw InputError(std::string("options.") + name, FormatNumber(value), rule);
+  };
+  check(time_step >= 0.0 && std::isfinite(time_step), "time_step", time_step,
+        "must be positive (or 0 for automatic)");
+  check(time_step_safety > 0.0 && time_step_safety <= 1.0, "time_step_safety", time_step_safety,
+        "must be in (0, 1]");
+  check(IsFinite(gravity), "gravity", gravity.z, "must be finite");
+  check(local_damping >= 0.0 && local_damping < 1.0, "local_damping", local_damping,
+        "must be in [0, 1)");
+  check(mass_scale > 0.0 && std::isfinite(mass_scale), "mass_scale", mass_scale,
+        "must be positive");
+  check(skin >= 0.0 && std::isfinite(skin), "skin", skin, "must be positive (or 0 for automatic)");
+  check(threads >= 0, "threads", threads, "must be 0 (automatic) or positive");
+  check(max_overlap_ratio > 0.0, "max_overlap_ratio", max_overlap_ratio, "must be positive");
+  check(max_step_travel_ratio > 0.0, "max_step_travel_ratio", max_step_travel_ratio,
+        "must be positive");
+}
+
+World::World(const WorldOptions& options, const Domain& domain) {
+  model_.options = options;
+  state_.domain = domain;
+}
+
+MaterialId World::AddMaterial(const Material& material) {
+  if (model_.materials.size() >= 65535) {
+    throw InputError("materials", std::to_string(model_.materials.size()), "at most 65535");
+  }
+  model_.materials.push_back(material);
+  prepared_ = false;
+  return static_cast<MaterialId>(model_.materials.size() - 1);
+}
+
+void World::SetPairProperties(MaterialId a, MaterialId b, const ContactProperties& properties) {
+  model_.pair_properties[PairKey(a, b)] = properties;
+  prepared_ = false;
+}
+
+BodyId World::AddSphere(const SphereSpec& sphere) {
+  Bodies& b = state_.bodies;
+  const BodyId id = state_.next_id++;
+  // Mass from the material unless given; validated (with a clear message) in Prepare().
+  double mass = sphere.mass;
+  if (mass == 0.0 && sphere.material < model_.materials.size()) {
+    mass = model_.materials[sphere.material].density * 4.0 / 3.0 * std::numbers::pi *
+           sphere.radius * sphere.radius * sphere.radius;
+  }
+  const double inertia = 0.4 * mass * sphere.radius * sphere.radius;  // solid sphere
+  const double scale = model_.options.mass_scale;
+  b.position.push_back(sphere.position);
+  b.velocity.push_back(sphere.velocity);
+  b.angular_velocity.push_back(sphere.angular_velocity);
+  b.force.push_back({});
+  b.torque.push_back({});
+  b.radius.push_back(sphere.radius);
+  b.inv_mass.push_back(sphere.kinematic || !(mass > 0.0) ? 0.0 : 1.0 / (mass * scale));
+  b.inv_inertia.push_back(sphere.kinematic || !(inertia > 0.0) ? 0.0 : 1.0 / (inertia * scale));
+  b.mass.push_back(mass);
+  b.material.push_back(sphere.material);
+  b.id.push_back(id);
+  b.groups.push_back(sphere.groups);
+  b.applied_force.push_back({});
+  state_.lists_valid = false;
+  state_.forces_valid = false;
+  prepared_ = false;
+  search_configured_ = false;
+  return id;
+}
+
+WallId World::AddWall(const WallSpec& wall) {
+  model_.walls.push_back(wall);
+  WallState ws;
+  ws.velocity = wall.velocity;
+  state_.walls.push_back(ws);
+  state_.lists_valid = false;
+  prepared_ = false;
+  return static_cast<WallId>(model_.walls.size() - 1);
+}
+
+void World::ResolveContactTables() {
+  const std::size_t m = model_.materials.size();
+  pair_table_.assign(m * m, LinearCoefficients{});
+  for (std::size_t a = 0; a < m; ++a) {
+    for (std::size_t b = 0; b < m; ++b) {
+      const auto found = model_.pair_properties.find(PairKey(static_cast<MaterialId>(a),
+                                                             static_cast<MaterialId>(b)));
+      const Material& ma = model_.materials[a];
+      const Material& mb = model_.materials[b];
+      ContactProperties p;
+      const std::string where = "pair ('" + ma.name + "', '" + mb.name + "')";
+      if (found != model_.pair_properties.end()) {
+        p = found->second;
+      } else if (a == b) {
+        p = ma.contact;
+      } else {
+        if (ma.contact.damping_input != mb.contact.damping_input) {
+          throw InputError(where + " damping_input", "mixed",
+                           "materials give damping differently (ratio vs absolute); set the "
+                           "pair's properties explicitly");
+        }
+        p = MixContactProperties(ma.contact, mb.contact);
+      }
+      p.Validate(where);
+      pair_table_[a * m + b] = LinearCoefficients::From(p);
+    }
+  }
+  wall_table_.clear();
+  for (const WallSpec& w : model_.walls) wall_table_.push_back(LinearCoefficients::From(w.contact));
+}
+
+void World::ComputeTimeStep() {
+  // Critical time step of each body: sqrt(m/k) for translation and sqrt(I/(ks·r²)) for
+  // rotation, k the stiffest contact it can meet (PFC 5.0, "Timestep Determination"; the
+  // exact limit of one undamped linear contact, 2·sqrt(m*/k), is at least 1.41x larger for two
+  // equal spheres, margin for several contacts acting at once).
+  const Bodies& b = state_.bodies;
+  const std::size_t m = model_.materials.size();
+  std::vector<double> k_normal(m, 0.0), k_shear(m, 0.0);
+  std::vector<bool> present(m, false);
+  for (std::uint16_t mat : b.material) present[mat] = true;
+  for (std::size_t a = 0; a < m; ++a) {
+    for (std::size_t c = 0; c < m; ++c) {
+      if (!present[c]) continue;
+      k_normal[a] = std::max(k_normal[a], pair_table_[a * m + c].kn);
+      k_shear[a] = std::max(k_shear[a], pair_table_[a * m + c].ks);
+    }
+    for (const LinearCoefficients& w : wall_table_) {
+      k_normal[a] = std::max(k_normal[a], w.kn);
+      k_shear[a] = std::max(k_shear[a], w.ks);
+    }
+  }
+  critical_dt_ = std::numeric_limits<double>::infinity();
+  std::size_t limiting = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    if (b.inv_mass[i] == 0.0) continue;
+    const double k = std::max(k_normal[b.material[i]], k_shear[b.material[i]]);
+    if (k <= 0.0) continue;
+    double dt = std::sqrt(1.0 / (b.inv_mass[i] * k));
+    if (b.inv_inertia[i] > 0.0 && k_shear[b.material[i]] > 0.0) {
+      const double k_rot = k_shear[b.material[i]] * b.radius[i] * b.radius[i];
+      dt = std::min(dt, std::sqrt(1.0 / (b.inv_inertia[i] * k_rot)));
+    }
+    if (dt < critical_dt_) {
+      critical_dt_ = dt;
+      limiting = i;
+    }
+  }
+  const double user = model_.options.time_step;
+  if (user > 0.0) {
+    if (user > critical_dt_) {
+      throw InputError("options.time_step", FormatNumber(user),
+                       "exceeds the critical time step " + FormatNumber(critical_dt_) +
+                           " s (limited by " + BodyName(b, limiting) +
+                           "); use a smaller step, softer contacts or mass scaling");
+    }
+    dt_ = user;
+  } else {
+    if (!std::isfinite(critical_dt_)) {
+      throw InputError("options.time_step", "0",
+                       "cannot be chosen automatically: no body can make a contact; give one");
+    }
+    dt_ = model_.options.time_step_safety * critical_dt_;
+  }
+}
+
+void World::Prepare() {
+  const WorldOptions& o = model_.options;
+  o.Validate();
+  const Bodies& b = state_.bodies;
+  const Domain& d = state_.domain;
+  for (int a = 0; a < 3; ++a) {
+    if (!(d.upper[a] > d.lower[a])) {
+      throw InputError("domain upper[" + std::to_string(a) + "]", FormatNumber(d.upper[a]),
+                       "must exceed lower = " + FormatNumber(d.lower[a]));
+    }
+  }
+  for (std::size_t k = 0; k < model_.materials.size(); ++k) {
+    const Material& mat = model_.materials[k];
+    const std::string where = "material '" + mat.name + "'";
+    if (!(mat.density > 0.0) || !std::isfinite(mat.density)) {
+      throw InputError(where + " density", FormatNumber(mat.density), "must be positive");
+    }
+    mat.contact.Validate(where);
+  }
+  for (std::size_t w = 0; w < model_.walls.size(); ++w) {
+    model_.walls[w].Validate("wall " + std::to_string(w) + " '" + model_.walls[w].name + "'");
+  }
+  double r_max = 0.0, r_sum = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const std::string where = BodyName(b, i);
+    if (!(b.radius[i] > 0.0) || !std::isfinite(b.radius[i])) {
+      throw InputError(where + " radius", FormatNumber(b.radius[i]), "must be positive");
+    }
+    if (b.material[i] >= model_.materials.size()) {
+      throw InputError(where + " material", std::to_string(b.material[i]),
+                       "unknown material id (" + std::to_string(model_.materials.size()) +
+                           " defined)");
+    }
+    if (!(b.mass[i] > 0.0) || !std::isfinite(b.mass[i])) {
+      throw InputError(where + " mass", FormatNumber(b.mass[i]), "must be positive");
+    }
+    if (!IsFinite(b.position[i]) || !IsFinite(b.velocity[i])) {
+      throw InputError(where + " position", FormatNumber(b.position[i].x),
+                       "position and velocity must be finite");
+    }
+    for (int a = 0; a < 3; ++a) {
+      if (d.periodic[a]) continue;
+      if (b.position[i][a] < d.lower[a] || b.position[i][a] > d.upper[a]) {
+        throw InputError(where + " position[" + std::to_string(a) + "]",
+                         FormatNumber(b.position[i][a]),
+                         "outside the non-periodic domain [" + FormatNumber(d.lower[a]) + ", " +
+                             FormatNumber(d.upper[a]) + "]");
+      }
+    }
+    r_max = std::max(r_max, b.radius[i]);
+    r_sum += b.radius[i];
+  }
+  ResolveContactTables();
+  ComputeTimeStep();
+
+  skin_ = o.skin > 0.0 ? o.skin : (b.size() ? 0.2 * r_sum / b.size() : 0.0);
+  const Vec3 length = d.Lengths();
+  for (int a = 0; a < 3; ++a) {
+    if (!d.periodic[a] || b.size() == 0) continue;
+    // Two largest diameters: below that a sphere could touch two images of another.
+    if (length[a] < 4.0 * r_max) {
+      throw InputError("domain length[" + std::to_string(a) + "]", FormatNumber(length[a]),
+                       "a periodic length must be at least two largest diameters (" +
+                           FormatNumber(4.0 * r_max) + " m)");
+    }
+    // The pair list also needs each pair within reach of one image only.
+    const double room = 0.5 * length[a] - 2.0 * r_max;
+    if (skin_ > room) {
+      if (o.skin > 0.0) {
+        throw InputError("options.skin", FormatNumber(o.skin),
+                         "too large for the periodic length " + FormatNumber(length[a]) +
+                             " m; at most " + FormatNumber(room));
+      }
+      skin_ = room;
+    }
+  }
+
+  threads_ = o.threads > 0 ? o.threads : omp_get_max_threads();
+  force_buffers_.assign(threads_ - 1, std::vector<Vec3>(b.size()));
+  torque_buffers_.assign(threads_ - 1, std::vector<Vec3>(b.size()));
+  wall_force_buffers_.assign(threads_, std::vector<Vec3>(model_.walls.size()));
+  thread_energy_.assign(threads_, EnergyLedger{});
+
+  if (!search_configured_) {
+    NeighborSearchOptions so;
+    so.skin = skin_;
+    so.hierarchical = o.hierarchical_grid;
+    so.threads = threads_;
+    search_.Configure(b.radius, so);
+    search_configured_ = true;
+  }
+  prepared_ = true;
+  if (!state_.lists_valid) RebuildLists();
+  if (!state_.forces_valid) ComputeInitialForces();
+}
+
+void World::RebuildLists() {
+  StageClock clock(times_, Stage::kNeighbor);
+  times_.neighbor_rebuilds++;
+  Bodies& b = state_.bodies;
+  const std::size_t n = b.size();
+  for (std::size_t i = 0; i < n; ++i) b.position[i] = state_.domain.Wrap(b.position[i]);
+
+  std::vector<std::uint32_t> new_slot_of_old(n);
+  if (model_.options.spatial_sort && n > 1) {
+    const std::vector<std::uint32_t> order = search_.SpatialOrder(b.position, state_.domain);
+    b.Permute(order);
+    for (std::size_t k = 0; k < n; ++k) new_slot_of_old[order[k]] = static_cast<std::uint32_t>(k);
+  } else {
+    for (std::size_t k = 0; k < n; ++k) new_slot_of_old[k] = static_cast<std::uint32_t>(k);
+  }
+
+  PairList old_pairs;
+  std::swap(old_pairs, state_.pairs);
+  WallPairList old_wall_pairs;
+  std::swap(old_wall_pairs, state_.wall_pairs);
+  search_.BuildPairs(b.position, b.radius, state_.domain, state_.pairs);
+  BuildWallPairs();
+  if (state_.lists_valid) TransferHistory(old_pairs, old_wall_pairs, new_slot_of_old);
+
+  state_.position_at_build = b.position;
+  for (WallState& w : state_.walls) w.displacement_at_build = w.displacement;
+  max_displacement_sq_ = 0.0;
+  state_.lists_valid = true;
+}
+
+void World::BuildWallPairs() {
+  const Bodies& b = state_.bodies;
+  WallPairList& out = state_.wall_pairs;
+  out.Resize(0);
+  WallContactGeometry g;
+  for (std::size_t w = 0; w < model_.walls.size(); ++w) {
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      if (!WallGeometry(model_.walls[w], state_.walls[w], state_.domain, b.position[i],
+                        b.radius[i], skin_, g)) {
+        continue;
+      }
+      out.wall.push_back(static_cast<std::uint16_t>(w));
+      out.body.push_back(static_cast<std::uint32_t>(i));
+      out.shear.push_back({});
+      out.touching.push_back(0);
+    }
+  }
+}
+
+void World::TransferHistory(const PairList& old_pairs, const WallPairList& old_wall_pairs,
+                            const std::vector<std::uint32_t>& new_slot_of_old) {
+  // New pairs are grouped by first slot: index them so each old contact finds its pair by
+  // scanning only the few pairs of one body.
+  PairList& pairs = state_.pairs;
+  const std::vector<std::uint32_t>& start = pairs.start;
+  auto find = [&](std::uint32_t a, std::uint32_t b) -> std::int64_t {
+    for (std::uint32_t p = start[a]; p < start[a + 1]; ++p) {
+      if (pairs.second[p] == b) return p;
+    }
+    return -1;
+  };
+  for (std::size_t p = 0; p < old_pairs.size(); ++p) {
+    if (!old_pairs.touching[p]) continue;
+    const std::uint32_t a = new_slot_of_old[old_pairs.first[p]];
+    const std::uint32_t b = new_slot_of_old[old_pairs.second[p]];
+    std::int64_t q = find(a, b);
+    if (q >= 0) {
+      pairs.shear[q] = old_pairs.shear[p];
+      pairs.touching[q] = 1;
+      continue;
+    }
+    q = find(b, a);
+    if (q >= 0) {  // roles swapped: the stored shear force acts on `first`
+      pairs.shear[q] = -old_pairs.shear[p];
+      pairs.touching[q] = 1;
+    }
+  }
+  std::unordered_map<std::uint64_t, std::size_t> wall_index;
+  for (std::size_t p = 0; p < state_.wall_pairs.size(); ++p) {
+    wall_index[(static_cast<std::uint64_t>(state_.wall_pairs.wall[p]) << 32) |
+               state_.wall_pairs.body[p]] = p;
+  }
+  for (std::size_t p = 0; p < old_wall_pairs.size(); ++p) {
+    if (!old_wall_pairs.touching[p]) continue;
+    const std::uint64_t key = (static_cast<std::uint64_t>(old_wall_pairs.wall[p]) << 32) |
+                              new_slot_of_old[old_wall_pairs.body[p]];
+    const auto it = wall_index.find(key);
+    if (it == wall_index.end()) continue;
+    state_.wall_pairs.shear[it->second] = old_wall_pairs.shear[p];
+    state_.wall_pairs.touching[it->second] = 1;
+  }
+}
+
+void World::SetWallVelocity(WallId wall, const Vec3& velocity) {
+  state_.walls.at(wall).velocity = velocity;
+}
+
+std::size_t World::IndexOf(BodyId id) const {
+  // Ids are handed out in increasing order and never reused; slots move with spatial sorting.
+  const auto& ids = state_.bodies.id;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (ids[i] == id) return i;
+  }
+  throw std::out_of_range("no body with id " + std::to_string(id));
+}
+
+void World::SetBodyVelocity(BodyId id, const Vec3& velocity) {
+  state_.bodies.velocity[IndexOf(id)] = velocity;
+}
+
+void World::SetAppliedForce(BodyId id, const Vec3& force) {
+  state_.bodies.applied_force[IndexOf(id)] = force;
+}
+
+void World::ResizeDomain(const Vec3& lower, const Vec3& upper, bool remap_positions) {
+  Domain& d = state_.domain;
+  if (remap_positions) {
+    for (Vec3& p : state_.bodies.position) {
+      const Vec3 q = d.Wrap(p);
+      for (int a = 0; a < 3; ++a) {
+        if (!d.periodic[a]) continue;
+        p[a] = lower[a] + (q[a] - d.lower[a]) / (d.upper[a] - d.lower[a]) * (upper[a] - lower[a]);
+      }
+    }
+  }
+  d.lower = lower;
+  d.upper = upper;
+  state_.lists_valid = false;  // cells and images change: rebuild (history is kept)
+  if (prepared_) {
+    // Keep contact history across the resize: rebuild now with transfer.
+    state_.lists_valid = true;
+    RebuildLists();
+  }
+}
+
+std::size_t World::ContactCount() const {
+  std::size_t count = 0;
+  for (std::uint8_t t : state_.pairs.touching) count += t;
+  return count;
+}
+
+double World::CoordinationNumber() const {
+  const std::size_t n = state_.bodies.size();
+  return n ? 2.0 * static_cast<double>(ContactCount()) / static_cast<double>(n) : 0.0;
+}
+
+EnergyReport World::Energy() const {
+  EnergyReport r;
+  const Bodies& b = state_.bodies;
+  const Vec3 g = model_.options.gravity;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    if (b.inv_mass[i] > 0.0) {
+      r.kinetic_translational += 0.5 * SquaredNorm(b.velocity[i]) / b.inv_mass[i];
+    }
+    if (b.inv_inertia[i] > 0.0) {
+      r.kinetic_rotational += 0.5 * SquaredNorm(b.angular_velocity[i]) / b.inv_inertia[i];
+    }
+    if (b.inv_mass[i] > 0.0) r.potential -= b.mass[i] * Dot(g, b.position[i]);
+  }
+  // Strain energy F²/(2k) of the springs of every touching contact.
+  const std::size_t m = model_.materials.size();
+  const auto shifts = ImageShifts(state_.domain);
+  const PairList& p = state_.pairs;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (!p.touching[k]) continue;
+    const std::uint32_t i = p.first[k], j = p.second[k];
+    const LinearCoefficients& c = pair_table_[b.material[i] * m + b.material[j]];
+    const double dist = Norm(b.position[j] - b.position[i] + shifts[p.image[k]]);
+    const double overlap = std::max(0.0, b.radius[i] + b.radius[j] - dist);
+    r.strain += 0.5 * c.kn * overlap * overlap + 0.5 * SquaredNorm(p.shear[k]) / c.ks;
+  }
+  const WallPairList& wp = state_.wall_pairs;
+  WallContactGeometry geo;
+  for (std::size_t k = 0; k < wp.size(); ++k) {
+    if (!wp.touching[k]) continue;
+    const std::uint32_t i = wp.body[k];
+    const LinearCoefficients& c = wall_table_[wp.wall[k]];
+    double overlap = 0.0;
+    if (WallGeometry(model_.walls[wp.wall[k]], state_.walls[wp.wall[k]], state_.domain,
+                     b.position[i], b.radius[i], 0.0, geo)) {
+      overlap = std::max(0.0, geo.overlap);
+    }
+    r.strain += 0.5 * c.kn * overlap * overlap + 0.5 * SquaredNorm(wp.shear[k]) / c.ks;
+  }
+  r.flows = state_.energy;
+  return r;
+}
+
+}  // namespace interlock
+
+namespace interlock {
+namespace {
+template <typename T>
+std::size_t Bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+}  // namespace
+
+std::size_t World::MemoryBytes() const {
+  const Bodies& b = state_.bodies;
+  std::size_t bytes = Bytes(b.position) + Bytes(b.velocity) + Bytes(b.angular_velocity) +
+                      Bytes(b.force) + Bytes(b.torque) + Bytes(b.radius) + Bytes(b.inv_mass) +
+                      Bytes(b.inv_inertia) + Bytes(b.mass) + Bytes(b.material) + Bytes(b.id) +
+                      Bytes(b.groups) + Bytes(b.applied_force) + Bytes(state_.position_at_build);
+  const PairList& p = state_.pairs;
+  bytes += Bytes(p.first) + Bytes(p.second) + Bytes(p.image) + Bytes(p.shear) + Bytes(p.touching);
+  const WallPairList& w = state_.wall_pairs;
+  bytes += Bytes(w.wall) + Bytes(w.body) + Bytes(w.shear) + Bytes(w.touching);
+  for (const auto& f : force_buffers_) bytes += Bytes(f);
+  for (const auto& f : torque_buffers_) bytes += Bytes(f);
+  return bytes + search_.MemoryBytes();
+}
+
+}  // namespace interlock

@@ -1,0 +1,178 @@
+// World: the DEM engine's one entry point — a Model (what does not change during a run) and a
+// State (what does), advanced by a fixed stage pipeline.
+//
+//   Step():  predict (half kick + drift, skin test)
+//            → neighbour rebuild when some body moved half a skin (wrap, sort, pair lists)
+//            → contacts (linear model over the pair list, per-thread force buffers)
+//            → walls (linear model over the wall pair list)
+//            → integrate (reduce buffers, gravity, local damping, half kick, anomaly checks)
+//
+// Time integration is velocity Verlet (kick-drift-kick), the second-order symplectic scheme
+// of LIGGGHTS' nve/sphere; PFC's central-difference scheme gives the same positions.
+//
+// The engine knows nothing of geogrids or studies. User errors found while building or
+// preparing a scene throw InputError before the first step; numerical trouble during a run
+// stops it and is returned as a RunStatus, never thrown from the loop.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "engine/bodies.h"
+#include "engine/contact_properties.h"
+#include "engine/domain.h"
+#include "engine/energy.h"
+#include "engine/neighbor_search.h"
+#include "engine/pair_list.h"
+#include "engine/run_status.h"
+#include "engine/stage_timer.h"
+#include "engine/walls.h"
+#include "engine/world_options.h"
+
+namespace interlock {
+
+using MaterialId = std::uint16_t;
+using WallId = std::uint16_t;
+
+struct Material {
+  std::string name;
+  double density = 2650.0;  // [kg/m³]
+  ContactProperties contact;  // properties of a contact between two bodies of this material
+};
+
+struct SphereSpec {
+  Vec3 position;
+  double radius = 0.005;  // [m]
+  MaterialId material = 0;
+  Vec3 velocity;
+  Vec3 angular_velocity;
+  std::uint32_t groups = 0;  // bit mask
+  bool kinematic = false;    // moves at its velocity, unaffected by forces (e.g. a fixed sphere)
+  double mass = 0.0;         // [kg]; 0 computes it from the material density
+};
+
+// The immutable part of a scene (MuJoCo's mjModel).
+struct Model {
+  WorldOptions options;
+  std::vector<Material> materials;
+  // Explicit properties for a pair of materials, keyed by a*65536+b with a <= b.
+  std::unordered_map<std::uint32_t, ContactProperties> pair_properties;
+  std::vector<WallSpec> walls;
+};
+
+// The mutable part (MuJoCo's mjData): everything a snapshot saves.
+struct State {
+  Domain domain;
+  Bodies bodies;
+  std::vector<WallState> walls;
+  PairList pairs;
+  WallPairList wall_pairs;
+  std::vector<Vec3> position_at_build;  // positions at the last neighbour rebuild
+  bool lists_valid = false;
+  bool forces_valid = false;  // body force/torque hold the forces of the current positions
+  double time = 0.0;
+  std::int64_t step = 0;
+  BodyId next_id = 0;
+  EnergyLedger energy;
+};
+
+class World {
+ public:
+  World(const WorldOptions& options, const Domain& domain);
+
+  // --- building a scene ---
+  MaterialId AddMaterial(const Material& material);
+  void SetPairProperties(MaterialId a, MaterialId b, const ContactProperties& properties);
+  BodyId AddSphere(const SphereSpec& sphere);
+  WallId AddWall(const WallSpec& wall);
+
+  // Validates the scene, resolves contact tables, fixes the time step and builds the lists.
+  // Called by the first Step(); call it yourself to see errors or the time step early.
+  void Prepare();
+
+  // --- running ---
+  RunStatus Step();
+  RunStatus Run(std::int64_t steps);  // stops at the first anomaly
+
+  // --- changing a running scene ---
+  void SetWallVelocity(WallId wall, const Vec3& velocity);
+  void SetBodyVelocity(BodyId id, const Vec3& velocity);
+  void SetAppliedForce(BodyId id, const Vec3& force);
+  // Changes the periodic box; with remap, positions scale affinely with it.
+  void ResizeDomain(const Vec3& lower, const Vec3& upper, bool remap_positions);
+
+  // --- observing ---
+  const Model& model() const { return model_; }
+  const State& state() const { return state_; }
+  const Bodies& bodies() const { return state_.bodies; }
+  const Domain& domain() const { return state_.domain; }
+  double time_step() const { return dt_; }
+  double critical_time_step() const { return critical_dt_; }
+  double time() const { return state_.time; }
+  std::int64_t step_count() const { return state_.step; }
+  const WallState& wall(WallId w) const { return state_.walls.at(w); }
+  std::size_t IndexOf(BodyId id) const;  // throws std::out_of_range for an unknown id
+  Vec3 WrappedPosition(std::size_t slot) const {
+    return state_.domain.Wrap(state_.bodies.position[slot]);
+  }
+  int thread_count() const { return threads_; }
+  double skin() const { return skin_; }
+  const StageTimes& stage_times() const { return times_; }
+  void ResetStageTimes() { times_ = StageTimes{}; }
+  const NeighborSearch& neighbor_search() const { return search_; }
+
+  // Number of touching sphere-sphere pairs; coordination number = 2·this / bodies.
+  std::size_t ContactCount() const;
+  double CoordinationNumber() const;
+  EnergyReport Energy() const;
+  // Bytes held by the engine's arrays (bodies, lists, grid, buffers), for memory budgets.
+  std::size_t MemoryBytes() const;
+
+  // --- snapshots (bit-for-bit checkpoints) ---
+  void SaveSnapshot(const std::string& path) const;
+  static World LoadSnapshot(const std::string& path);
+
+ private:
+  void ResolveContactTables();
+  void ComputeTimeStep();
+  void RebuildLists();
+  void TransferHistory(const PairList& old_pairs, const WallPairList& old_wall_pairs,
+                       const std::vector<std::uint32_t>& new_slot_of_old);
+  void BuildWallPairs();
+  void ComputeInitialForces();
+
+  template <bool kTrackEnergy>
+  void StepImpl(RunStatus& status);
+  template <bool kTrackEnergy>
+  void ContactStage(RunStatus& status);
+  template <bool kTrackEnergy>
+  void WallStage();
+  template <bool kTrackEnergy>
+  void IntegrateStage(RunStatus& status);
+  void PredictStage(RunStatus& status);
+
+  Model model_;
+  State state_;
+
+  // Derived at Prepare() (not saved: recomputed from Model and State).
+  bool prepared_ = false;
+  int threads_ = 1;
+  double dt_ = 0.0;
+  double critical_dt_ = 0.0;
+  double skin_ = 0.0;
+  std::vector<LinearCoefficients> pair_table_;  // materials² entries
+  std::vector<LinearCoefficients> wall_table_;  // one per wall
+  NeighborSearch search_;
+  bool search_configured_ = false;
+  double max_displacement_sq_ = 0.0;  // since the last rebuild, from the predict stage
+  StageTimes times_;
+
+  // Per-thread scratch of the force stages: thread t > 0 accumulates into buffer t-1.
+  std::vector<std::vector<Vec3>> force_buffers_, torque_buffers_;
+  std::vector<std::vector<Vec3>> wall_force_buffers_;
+  std::vector<EnergyLedger> thread_energy_;
+};
+
+}  // namespace interlock

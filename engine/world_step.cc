@@ -1,0 +1,380 @@
+// The step pipeline of World (see world.h): predict → neighbour → contacts → walls → integrate.
+//
+// Parallel scheme: OpenMP threads take fixed contiguous ranges of pairs (or bodies). A pair
+// writes the force on both of its bodies, so thread 0 writes into the body arrays and thread
+// t > 0 into its own buffer; the integrate stage adds the buffers in thread order. No atomics,
+// no races, and the same thread count always gives the same sums in the same order.
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "engine/format.h"
+#include "engine/linear_contact.h"
+#include "engine/world.h"
+
+namespace interlock {
+namespace {
+
+constexpr std::uint32_t kNoBody = std::numeric_limits<std::uint32_t>::max();
+
+inline std::size_t ChunkBegin(std::size_t n, int t, int threads) {
+  return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+}
+
+}  // namespace
+
+RunStatus World::Step() {
+  if (!prepared_) Prepare();
+  RunStatus status;
+  if (model_.options.track_energy) {
+    StepImpl<true>(status);
+  } else {
+    StepImpl<false>(status);
+  }
+  return status;
+}
+
+RunStatus World::Run(std::int64_t steps) {
+  RunStatus status;
+  for (std::int64_t k = 0; k < steps; ++k) {
+    status = Step();
+    if (!status.ok()) break;
+  }
+  return status;
+}
+
+void World::ComputeInitialForces() {
+  // Velocity Verlet's first half kick needs the forces of the initial positions. Evaluate them
+  // with a zero time step: no shear increment, no kick, nothing added to the ledger.
+  const double dt = dt_;
+  dt_ = 0.0;
+  Bodies& b = state_.bodies;
+  std::fill(b.force.begin(), b.force.end(), Vec3{});
+  std::fill(b.torque.begin(), b.torque.end(), Vec3{});
+  RunStatus ignored;
+  ContactStage<false>(ignored);
+  WallStage<false>();
+  IntegrateStage<false>(ignored);
+  dt_ = dt;
+  state_.forces_valid = true;
+}
+
+template <bool kTrackEnergy>
+void World::StepImpl(RunStatus& status) {
+  PredictStage(status);
+  {
+    const double half_skin = 0.5 * skin_;
+    bool rebuild = max_displacement_sq_ > half_skin * half_skin;
+    for (const WallState& w : state_.walls) {
+      rebuild = rebuild || SquaredNorm(w.displacement - w.displacement_at_build) >
+                               half_skin * half_skin;
+    }
+    if (rebuild) RebuildLists();
+  }
+  ContactStage<kTrackEnergy>(status);
+  WallStage<kTrackEnergy>();
+  IntegrateStage<kTrackEnergy>(status);
+  state_.time += dt_;
+  state_.step++;
+  if (!status.ok()) status.step = state_.step;
+}
+
+void World::PredictStage(RunStatus& status) {
+  StageClock clock(times_, Stage::kPredict);
+  Bodies& b = state_.bodies;
+  const std::size_t n = b.size();
+  const double dt = dt_;
+  const double half_dt = 0.5 * dt;
+  const double travel_ratio_sq =
+      model_.options.max_step_travel_ratio * model_.options.max_step_travel_ratio;
+  double max_sq = 0.0;
+  std::uint32_t runaway = kNoBody;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : max_sq) \
+    reduction(min : runaway)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 v = b.velocity[i] + (half_dt * b.inv_mass[i]) * b.force[i];
+    b.velocity[i] = v;
+    b.angular_velocity[i] += (half_dt * b.inv_inertia[i]) * b.torque[i];
+    // The forces of the last step are spent: clear them for the contact stage.
+    b.force[i] = Vec3{};
+    b.torque[i] = Vec3{};
+    const Vec3 step = dt * v;
+    b.position[i] += step;
+    const double r = b.radius[i];
+    if (SquaredNorm(step) > travel_ratio_sq * r * r) runaway = std::min(runaway, std::uint32_t(i));
+    max_sq = std::max(max_sq, SquaredNorm(b.position[i] - state_.position_at_build[i]));
+  }
+  max_displacement_sq_ = max_sq;
+  for (WallState& w : state_.walls) w.displacement += dt * w.velocity;
+  if (runaway != kNoBody && status.ok()) {
+    status.anomaly = Anomaly::kRunaway;
+    status.body = b.id[runaway];
+    status.message = "body " + std::to_string(b.id[runaway]) + " moved " +
+                     FormatNumber(Norm(b.velocity[runaway]) * dt) + " m in one step (radius " +
+                     FormatNumber(b.radius[runaway]) +
+                     " m): the run is unstable. Reduce the time step (now " + FormatNumber(dt) +
+                     " s, critical " + FormatNumber(critical_dt_) +
+                     " s), soften the contacts or add damping.";
+  }
+}
+
+template <bool kTrackEnergy>
+void World::ContactStage(RunStatus& status) {
+  StageClock clock(times_, Stage::kContacts);
+  Bodies& b = state_.bodies;
+  PairList& p = state_.pairs;
+  const std::size_t n = b.size();
+  const std::size_t pair_count = p.size();
+  const std::size_t m = model_.materials.size();
+  const auto shifts = ImageShifts(state_.domain);
+  const double dt = dt_;
+  const double overlap_ratio = model_.options.max_overlap_ratio;
+  const int threads = threads_;
+  std::uint32_t bad_pair = kNoBody;
+
+#pragma omp parallel num_threads(threads) reduction(min : bad_pair)
+  {
+    const int t = omp_get_thread_num();
+    Vec3* __restrict force = t == 0 ? b.force.data() : force_buffers_[t - 1].data();
+    Vec3* __restrict torque = t == 0 ? b.torque.data() : torque_buffers_[t - 1].data();
+    // Thread 0's arrays (the body arrays) were zeroed by the predict stage; buffers by the
+    // integrate stage of the previous step.
+    // Each thread takes a contiguous range of first bodies holding about 1/threads of the pairs.
+    const std::uint32_t* start = p.start.data();
+    auto body_at = [&](std::size_t pair_index) {
+      return static_cast<std::size_t>(std::lower_bound(start, start + n, pair_index) - start);
+    };
+    const std::size_t body_begin = t == 0 ? 0 : body_at(ChunkBegin(pair_count, t, threads));
+    const std::size_t body_end =
+        t + 1 == threads ? n : body_at(ChunkBegin(pair_count, t + 1, threads));
+
+    // Raw pointers: the compiler must not assume the force writes alias the inputs.
+    const Vec3* __restrict x = b.position.data();
+    const Vec3* __restrict v = b.velocity.data();
+    const Vec3* __restrict w = b.angular_velocity.data();
+    const double* __restrict radius = b.radius.data();
+    const double* __restrict inv_mass = b.inv_mass.data();
+    const std::uint16_t* __restrict material = b.material.data();
+    const std::uint32_t* __restrict second = p.second.data();
+    const std::uint8_t* __restrict image = p.image.data();
+    std::uint8_t* __restrict touching = p.touching.data();
+    Vec3* __restrict shear = p.shear.data();
+    const LinearCoefficients* __restrict table = pair_table_.data();
+    ContactDissipation dissipation;
+
+    // Pairs are taken in blocks: a branch-free pass finds the touching ones (a random
+    // touching/not-touching branch mispredicts about half the time), then the contact law runs
+    // on those alone.
+    constexpr std::uint32_t kBlock = 64;
+    std::uint32_t hit_pair[kBlock];
+    Vec3 hit_d[kBlock];
+    double hit_dist_sq[kBlock];
+    for (std::size_t i = body_begin; i < body_end; ++i) {
+      const Vec3 xi = x[i];
+      const double ri = radius[i];
+      const Vec3 vi = v[i];
+      const Vec3 wi = w[i];
+      const double inv_mass_i = inv_mass[i];
+      const std::size_t material_row = material[i] * m;
+      Vec3 force_i, torque_i;
+      for (std::uint32_t block = start[i]; block < start[i + 1]; block += kBlock) {
+        const std::uint32_t block_end = std::min(block + kBlock, start[i + 1]);
+        std::uint32_t hits = 0;
+        for (std::uint32_t k = block; k < block_end; ++k) {
+          const std::uint32_t j = second[k];
+          const Vec3 d = x[j] - xi + shifts[image[k]];
+          const double dist_sq = SquaredNorm(d);
+          const double reach = ri + radius[j];
+          const bool in_contact = dist_sq < reach * reach;
+          hit_pair[hits] = k;
+          hit_d[hits] = d;
+          hit_dist_sq[hits] = dist_sq;
+          hits += in_contact;
+          if (touching[k] > static_cast<std::uint8_t>(in_contact)) {  // contact just ended
+            touching[k] = 0;
+            shear[k] = Vec3{};
+          }
+        }
+        for (std::uint32_t h = 0; h < hits; ++h) {
+          const std::uint32_t k = hit_pair[h];
+          const std::uint32_t j = second[k];
+          const double inv_mass_sum = inv_mass_i + inv_mass[j];
+          if (inv_mass_sum == 0.0) continue;  // two kinematic bodies exchange no force
+          const double rj = radius[j];
+          const double dist = std::sqrt(hit_dist_sq[h]);
+          const Vec3 normal = (1.0 / dist) * hit_d[h];
+          const double overlap = ri + rj - dist;
+          if (overlap > overlap_ratio * std::min(ri, rj)) bad_pair = std::min(bad_pair, k);
+          // Contact point at the middle of the overlap (PFC): lever arms lever·n from i and
+          // -lever·n from j. Relative velocity of j's contact point with respect to i's:
+          // v_j - v_i + w_j × arm_j - w_i × arm_i = v_j - v_i - (lever_i·w_i + lever_j·w_j) × n.
+          const double lever_i = ri - 0.5 * overlap;
+          const double lever_j = rj - 0.5 * overlap;
+          const Vec3 relative_velocity = v[j] - vi - Cross(lever_i * wi + lever_j * w[j], normal);
+          const LinearCoefficients& c = table[material_row + material[j]];
+          const Vec3 f = LinearContactForce<kTrackEnergy>(c, normal, overlap, relative_velocity,
+                                                          1.0 / inv_mass_sum, dt, shear[k],
+                                                          &dissipation);
+          touching[k] = 1;
+          // Torques: arm_i × f = lever_i·(n × f); arm_j × (-f) = lever_j·(n × f).
+          const Vec3 nf = Cross(normal, f);
+          force_i += f;
+          torque_i += lever_i * nf;
+          force[j] -= f;
+          torque[j] += lever_j * nf;
+        }
+      }
+      force[i] += force_i;
+      torque[i] += torque_i;
+    }
+    if constexpr (kTrackEnergy) {
+      thread_energy_[t].dashpot_dissipated += dissipation.dashpot;
+      thread_energy_[t].friction_dissipated += dissipation.slip;
+    }
+  }
+  if (bad_pair != kNoBody && status.ok()) {
+    const std::uint32_t i = p.first[bad_pair], j = p.second[bad_pair];
+    const double dist = Norm(b.position[j] - b.position[i] + shifts[p.image[bad_pair]]);
+    status.anomaly = Anomaly::kExcessiveOverlap;
+    status.body = b.id[i];
+    status.message = "bodies " + std::to_string(b.id[i]) + " and " + std::to_string(b.id[j]) +
+                     " overlap by " + FormatNumber(b.radius[i] + b.radius[j] - dist) +
+                     " m, beyond " + FormatNumber(overlap_ratio) +
+                     " of the smaller radius: the contacts are too soft for the load or the "
+                     "bodies were placed overlapping. Stiffen the contacts or place them apart.";
+  }
+}
+
+template <bool kTrackEnergy>
+void World::WallStage() {
+  StageClock clock(times_, Stage::kWalls);
+  Bodies& b = state_.bodies;
+  WallPairList& wp = state_.wall_pairs;
+  const std::size_t count = wp.size();
+  const std::size_t wall_count = model_.walls.size();
+  const double dt = dt_;
+  const int threads = threads_;
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    Vec3* force = t == 0 ? b.force.data() : force_buffers_[t - 1].data();
+    Vec3* torque = t == 0 ? b.torque.data() : torque_buffers_[t - 1].data();
+    std::vector<Vec3>& wall_force = wall_force_buffers_[t];
+    std::fill(wall_force.begin(), wall_force.end(), Vec3{});
+    ContactDissipation dissipation;
+    double wall_work = 0.0;
+    WallContactGeometry g;
+    const std::size_t begin = ChunkBegin(count, t, threads);
+    const std::size_t end = ChunkBegin(count, t + 1, threads);
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::uint32_t i = wp.body[k];
+      const std::uint16_t w = wp.wall[k];
+      const bool near = WallGeometry(model_.walls[w], state_.walls[w], state_.domain,
+                                     b.position[i], b.radius[i], 0.0, g);
+      if (!near || g.overlap <= 0.0 || b.inv_mass[i] == 0.0) {
+        if (wp.touching[k]) {
+          wp.touching[k] = 0;
+          wp.shear[k] = Vec3{};
+        }
+        continue;
+      }
+      const Vec3 arm = g.contact_point - b.position[i];
+      const Vec3 v_body = b.velocity[i] + Cross(b.angular_velocity[i], arm);
+      const Vec3 v_wall = state_.walls[w].velocity;
+      const Vec3 f = LinearContactForce<kTrackEnergy>(wall_table_[w], g.normal, g.overlap,
+                                                      v_wall - v_body, 1.0 / b.inv_mass[i], dt,
+                                                      wp.shear[k], &dissipation);
+      wp.touching[k] = 1;
+      force[i] += f;
+      torque[i] += Cross(arm, f);
+      wall_force[w] -= f;
+      if constexpr (kTrackEnergy) wall_work += Dot(f, v_wall) * dt;
+    }
+    if constexpr (kTrackEnergy) {
+      thread_energy_[t].dashpot_dissipated += dissipation.dashpot;
+      thread_energy_[t].friction_dissipated += dissipation.slip;
+      thread_energy_[t].wall_work += wall_work;
+    }
+  }
+  for (std::size_t w = 0; w < wall_count; ++w) {
+    Vec3 total;
+    for (int t = 0; t < threads; ++t) total += wall_force_buffers_[t][w];
+    state_.walls[w].force = total;
+  }
+}
+
+template <bool kTrackEnergy>
+void World::IntegrateStage(RunStatus& status) {
+  StageClock clock(times_, Stage::kIntegrate);
+  Bodies& b = state_.bodies;
+  const std::size_t n = b.size();
+  const double half_dt = 0.5 * dt_;
+  const double dt = dt_;
+  const Vec3 gravity = model_.options.gravity;
+  const double alpha = model_.options.local_damping;
+  const int buffers = threads_ - 1;
+  std::uint32_t bad = kNoBody;
+  double damping_dissipated = 0.0, applied_work = 0.0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(min : bad) \
+    reduction(+ : damping_dissipated, applied_work)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 f = b.force[i];
+    Vec3 tq = b.torque[i];
+    for (int t = 0; t < buffers; ++t) {
+      f += force_buffers_[t][i];
+      tq += torque_buffers_[t][i];
+      force_buffers_[t][i] = Vec3{};  // ready for the next step's contact stage
+      torque_buffers_[t][i] = Vec3{};
+    }
+    if (b.inv_mass[i] > 0.0) {
+      f += b.applied_force[i] + b.mass[i] * gravity;
+      if constexpr (kTrackEnergy) applied_work += Dot(b.applied_force[i], b.velocity[i]) * dt;
+    }
+    if (alpha > 0.0) {
+      // Local non-viscous damping (Cundall 1987; PFC "local damping"): per component,
+      // F <- F - alpha·|F|·sign(v); likewise for the moment with the angular velocity.
+      const Vec3 v = b.velocity[i], w = b.angular_velocity[i];
+      for (int a = 0; a < 3; ++a) {
+        const double df = alpha * std::abs(f[a]);
+        const double dm = alpha * std::abs(tq[a]);
+        const double sf = v[a] > 0.0 ? 1.0 : (v[a] < 0.0 ? -1.0 : 0.0);
+        const double sm = w[a] > 0.0 ? 1.0 : (w[a] < 0.0 ? -1.0 : 0.0);
+        f[a] -= df * sf;
+        tq[a] -= dm * sm;
+        if constexpr (kTrackEnergy) {
+          damping_dissipated += (df * std::abs(v[a]) + dm * std::abs(w[a])) * dt;
+        }
+      }
+    }
+    b.force[i] = f;
+    b.torque[i] = tq;
+    b.velocity[i] += (half_dt * b.inv_mass[i]) * f;
+    b.angular_velocity[i] += (half_dt * b.inv_inertia[i]) * tq;
+    if (!IsFinite(b.velocity[i]) || !IsFinite(b.angular_velocity[i]) || !IsFinite(b.position[i])) {
+      bad = std::min(bad, static_cast<std::uint32_t>(i));
+    }
+  }
+  if constexpr (kTrackEnergy) {
+    EnergyLedger& e = state_.energy;
+    for (const EnergyLedger& t : thread_energy_) {
+      e.dashpot_dissipated += t.dashpot_dissipated;
+      e.friction_dissipated += t.friction_dissipated;
+      e.wall_work += t.wall_work;
+    }
+    std::fill(thread_energy_.begin(), thread_energy_.end(), EnergyLedger{});
+    e.damping_dissipated += damping_dissipated;
+    e.applied_work += applied_work;
+  }
+  if (bad != kNoBody) {
+    status.anomaly = Anomaly::kNotFinite;
+    status.body = b.id[bad];
+    status.message = "body " + std::to_string(b.id[bad]) +
+                     " has a non-finite position or velocity: the run blew up. Reduce the time "
+                     "step (now " + FormatNumber(dt) + " s, critical " +
+                     FormatNumber(critical_dt_) + " s) or check the contact stiffnesses.";
+  }
+}
+
+}  // namespace interlock

@@ -1,0 +1,142 @@
+// `interlock bench pour`: the engine benchmark of ../shared/bench/pour-periodic.md.
+//
+// Times only the stepping loop (not reading the file nor building the first neighbour list)
+// and prints particle-steps per second and the final coordination number as its last line, plus
+// the time per pipeline stage. With --size-ratio R it also runs the polydisperse variant (90% of
+// the spheres R times smaller, same solid volume) after a monodisperse baseline with identical
+// settings in the same process, and prints the cost ratio per particle-step.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "study/cli/commands.h"
+#include "study/scenes/pour_periodic.h"
+
+namespace interlock::cli {
+namespace {
+
+struct BenchArgs {
+  std::string initial;
+  std::int64_t steps = 20000;
+  int threads = 1;
+  double skin = 0.0;
+  double size_ratio = 1.0;
+  bool single_grid = false;
+  bool no_sort = false;
+  std::uint64_t seed = 1;
+};
+
+struct BenchResult {
+  double particle_steps_per_second = 0.0;
+  double coordination = 0.0;
+};
+
+long PeakRssKiB() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmHWM:") {
+      long kib = 0;
+      status >> kib;
+      return kib;
+    }
+  }
+  return 0;
+}
+
+BenchResult RunOne(const std::string& label, const std::vector<Vec3>& positions,
+                   const std::vector<double>& radii, const PourSceneOptions& scene,
+                   std::int64_t steps) {
+  World world = MakePourScene(positions, radii, scene);
+  world.Prepare();
+  world.ResetStageTimes();
+  const auto start = std::chrono::steady_clock::now();
+  const RunStatus status = world.Run(steps);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!status.ok()) {
+    fmt::print(stderr, "bench: the run failed at step {}: {}\n", status.step, status.message);
+    throw ExitCode{kExitRunFailed};
+  }
+  const std::size_t n = world.bodies().size();
+  const StageTimes& t = world.stage_times();
+  fmt::print("[{}] {} spheres, {} steps of {:.3g} s, {} thread(s), skin {:.3g} m, {} grid level(s)\n",
+             label, n, steps, world.time_step(), world.thread_count(), world.skin(),
+             world.neighbor_search().level_count());
+  for (int s = 0; s < static_cast<int>(Stage::kCount); ++s) {
+    fmt::print("  {:<10} {:8.3f} s  {:5.1f}%\n", kStageNames[s], t.seconds[s],
+               100.0 * t.seconds[s] / std::max(t.Total(), 1e-12));
+  }
+  fmt::print("  neighbour rebuilds {}, pairs in list {}, contacts {}\n", t.neighbor_rebuilds,
+             world.state().pairs.size(), world.ContactCount());
+  fmt::print("  engine memory {:.0f} bytes/sphere, peak RSS {:.0f} bytes/sphere\n",
+             static_cast<double>(world.MemoryBytes()) / n, PeakRssKiB() * 1024.0 / n);
+  fmt::print("  loop time {:.3f} s\n", seconds);
+  return {static_cast<double>(n) * steps / seconds, world.CoordinationNumber()};
+}
+
+void RunBench(const BenchArgs& a) {
+  const std::vector<Vec3> positions = ReadXyz(a.initial);
+  PourSceneOptions scene;
+  scene.world.threads = a.threads;
+  scene.world.skin = a.skin;
+  scene.world.hierarchical_grid = !a.single_grid;
+  scene.world.spatial_sort = !a.no_sort;
+  if (a.size_ratio == 1.0) {
+    const BenchResult r = RunOne("bed", positions, {}, scene, a.steps);
+    fmt::print("{:.4g} particle-steps/s  coordination {:.2f}\n", r.particle_steps_per_second,
+               r.coordination);
+    return;
+  }
+  // Same settings for both beds: damping as a critical ratio (an absolute coefficient would
+  // over-damp the small spheres), and a time step that keeps the same fraction of each bed's
+  // critical step (it scales with sqrt(mass), i.e. size_ratio^1.5).
+  scene.absolute_damping = false;
+  const BenchResult mono = RunOne("monodisperse", positions, {}, scene, a.steps);
+  std::vector<Vec3> poly_positions;
+  std::vector<double> poly_radii;
+  MakePolydisperseBed(positions, scene.radius, a.size_ratio, scene.box_length, a.seed,
+                      poly_positions, poly_radii);
+  PourSceneOptions poly_scene = scene;
+  poly_scene.time_step = scene.time_step / std::pow(a.size_ratio, 1.5);
+  const BenchResult poly = RunOne("size ratio " + fmt::format("{:g}", a.size_ratio),
+                                  poly_positions, poly_radii, poly_scene, a.steps);
+  fmt::print("cost per particle-step, polydisperse / monodisperse: {:.2f}\n",
+             mono.particle_steps_per_second / poly.particle_steps_per_second);
+  fmt::print("{:.4g} particle-steps/s  coordination {:.2f}\n", poly.particle_steps_per_second,
+             poly.coordination);
+}
+
+}  // namespace
+
+void AddBenchCommand(CLI::App& app) {
+  CLI::App* bench = app.add_subcommand("bench", "Engine benchmarks (speed is measured here, never in tests)");
+  bench->require_subcommand(1);
+  CLI::App* pour = bench->add_subcommand(
+      "pour", "The pour-periodic protocol (../shared/bench/pour-periodic.md): prints "
+              "particle-steps/s and the final coordination number as its last line");
+  auto args = std::make_shared<BenchArgs>();
+  pour->add_option("--initial", args->initial, "Initial positions, one \"x y z\" line per sphere (m)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  pour->add_option("--steps", args->steps, "Timed steps")->check(CLI::PositiveNumber)->capture_default_str();
+  pour->add_option("--threads", args->threads, "OpenMP threads")->check(CLI::PositiveNumber)->capture_default_str();
+  pour->add_option("--skin", args->skin, "Verlet skin in m (0: 0.2 x mean radius)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  pour->add_option("--size-ratio", args->size_ratio,
+                   "Polydisperse variant: 90% of the spheres this many times smaller (runs a "
+                   "monodisperse baseline first)")
+      ->check(CLI::Range(1.0, 100.0))
+      ->capture_default_str();
+  pour->add_flag("--single-grid", args->single_grid,
+                 "One cell grid sized by the largest sphere instead of the hierarchy");
+  pour->add_flag("--no-sort", args->no_sort, "Do not reorder spheres spatially");
+  pour->add_option("--seed", args->seed, "Seed of the polydisperse bed's small spheres")->capture_default_str();
+  pour->callback([args] { RunBench(*args); });
+}
+
+}  // namespace interlock::cli

@@ -1,0 +1,22 @@
+// The `interlock` executable's subcommands. Each Add*Command registers its options on the
+// CLI11 app and a callback that returns through ExitCode.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace interlock::cli {
+
+// Exit statuses: 0 success, 1 a run failed (numerical anomaly, I/O), 2 bad input.
+constexpr int kExitOk = 0;
+constexpr int kExitRunFailed = 1;
+constexpr int kExitBadInput = 2;
+
+// Thrown by a command's callback to end the program with a status.
+struct ExitCode {
+  int status;
+};
+
+void AddBenchCommand(CLI::App& app);
+void AddDemoCommand(CLI::App& app);
+
+}  // namespace interlock::cli

@@ -1,0 +1,76 @@
+// `interlock demo`: the built-in default job. Until the gradation study exists it pours a
+// lattice of spheres into the periodic pour box, lets it settle and prints the bed's figures.
+#include <fmt/format.h>
+
+#include <chrono>
+
+#include "study/cli/commands.h"
+#include "study/metrics/solid_fraction.h"
+#include "study/scenes/pour_periodic.h"
+#include "study/scenes/settle_demo.h"
+
+namespace interlock::cli {
+namespace {
+
+struct DemoArgs {
+  int layers = 8;
+  double seconds = 0.8;
+  int threads = 0;
+};
+
+void RunDemo(const DemoArgs& a) {
+  PourSceneOptions scene;
+  scene.world.threads = a.threads;
+  scene.world.track_energy = true;
+  World world = MakePourScene(JitteredLattice(a.layers, 12345), {}, scene);
+  world.Prepare();
+  const auto steps = static_cast<std::int64_t>(a.seconds / world.time_step());
+  fmt::print("Pouring {} spheres (r = 5 mm) into a 0.2 m periodic box: {} steps of {:.3g} s "
+             "on {} thread(s)\n",
+             world.bodies().size(), steps, world.time_step(), world.thread_count());
+  const double e0 = world.Energy().Total();
+  const auto start = std::chrono::steady_clock::now();
+  const std::int64_t chunk = std::max<std::int64_t>(1, steps / 8);
+  for (std::int64_t done = 0; done < steps; done += chunk) {
+    const RunStatus status = world.Run(std::min(chunk, steps - done));
+    if (!status.ok()) {
+      fmt::print(stderr, "demo: the run failed at step {}: {}\n", status.step, status.message);
+      throw ExitCode{kExitRunFailed};
+    }
+    const EnergyReport e = world.Energy();
+    fmt::print("  t = {:5.3f} s  kinetic {:9.3e} J  coordination {:4.2f}\n", world.time(),
+               e.Kinetic(), world.CoordinationNumber());
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const EnergyReport e = world.Energy();
+  const double top = BedTop(world);
+  const double r = scene.radius;
+  fmt::print("Settled bed: top {:.4f} m, solid fraction {:.3f} (slab {:.3f}-{:.3f} m), "
+             "coordination {:.2f}\n",
+             top, SolidFractionInSlab(world, 2 * r, top - 2 * r), 2 * r, top - 2 * r,
+             world.CoordinationNumber());
+  fmt::print("Energy: dissipated {:.4f} J (dashpots {:.4f}, friction {:.4f}); balance error "
+             "{:.2e} J of {:.4f} J released\n",
+             e.Dissipated(), e.flows.dashpot_dissipated, e.flows.friction_dissipated,
+             e.Total() - e0, e.Dissipated());
+  fmt::print("Wall time {:.2f} s ({:.3g} particle-steps/s)\n", wall,
+             static_cast<double>(world.bodies().size()) * steps / wall);
+}
+
+}  // namespace
+
+void AddDemoCommand(CLI::App& app) {
+  CLI::App* demo = app.add_subcommand("demo", "Run the built-in default job (an engine demonstration for now)");
+  auto args = std::make_shared<DemoArgs>();
+  demo->add_option("--layers", args->layers, "Lattice layers of 256 spheres")
+      ->check(CLI::Range(1, 200))
+      ->capture_default_str();
+  demo->add_option("--seconds", args->seconds, "Simulated time (s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  demo->add_option("--threads", args->threads, "OpenMP threads (0: all)")->capture_default_str();
+  demo->callback([args] { RunDemo(*args); });
+}
+
+}  // namespace interlock::cli

@@ -1,0 +1,36 @@
+// interlock: the command-line entry point. Subcommands live in their own files.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "engine/error.h"
+#include "study/cli/commands.h"
+#include "study/version.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Interlock: finds the aggregate gradation a triaxial geogrid stabilizes best, with its own "
+      "DEM engine, NLopt search and HDF5 results."};
+  app.set_version_flag("--version", std::string(interlock::kVersion) + " (" +
+                                        interlock::kGitRevision + ")");
+  app.require_subcommand(1);
+  interlock::cli::AddBenchCommand(app);
+  interlock::cli::AddDemoCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int status = app.exit(e);
+    // CLI11 returns 0 for --help and --version; any other parse failure is bad input.
+    return status == 0 ? 0 : interlock::cli::kExitBadInput;
+  } catch (const interlock::cli::ExitCode& code) {
+    return code.status;
+  } catch (const interlock::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return interlock::cli::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return interlock::cli::kExitRunFailed;
+  }
+  return 0;
+}

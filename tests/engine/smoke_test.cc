@@ -1,0 +1,5 @@
+#include <gtest/gtest.h>
+
+#include "engine/world.h"
+
+TEST(Smoke, Builds) { SUCCEED(); }
