@@ -4,7 +4,8 @@
 //
 // Conventions: `normal` is the unit vector from body i's centre towards body j (or from the
 // sphere towards the wall); `relative_velocity` is the velocity of j's contact point minus i's;
-// `shear_force` is the stored shear spring force acting on i, in global axes. The function
+// `shear_force` is the stored shear spring force acting on i, in global axes; `inv_mass_sum`
+// is 1/m_i + 1/m_j (1/m* of the pair; 1/m for a wall contact). The function
 // returns the total force on i (j receives its negative).
 #pragma once
 
@@ -23,7 +24,7 @@ struct ContactDissipation {
 
 template <bool kTrackEnergy>
 inline Vec3 LinearContactForce(const LinearCoefficients& c, const Vec3& normal, double overlap,
-                               const Vec3& relative_velocity, double effective_mass, double dt,
+                               const Vec3& relative_velocity, double inv_mass_sum, double dt,
                                Vec3& shear_force, ContactDissipation* dissipation) {
   const double vn = Dot(relative_velocity, normal);  // < 0 while approaching
   const Vec3 vt = relative_velocity - vn * normal;
@@ -58,7 +59,7 @@ inline Vec3 LinearContactForce(const LinearCoefficients& c, const Vec3& normal, 
   double cn = c.cn_absolute;
   double cs = c.cs_absolute;
   if (c.cn_per_sqrt_mass != 0.0 || c.cs_per_sqrt_mass != 0.0) {
-    const double root_mass = std::sqrt(effective_mass);
+    const double root_mass = 1.0 / std::sqrt(inv_mass_sum);  // sqrt(m*)
     cn += c.cn_per_sqrt_mass * root_mass;
     cs += c.cs_per_sqrt_mass * root_mass;
   }

@@ -13,8 +13,9 @@ namespace interlock::cli {
 namespace {
 
 struct DemoArgs {
-  int layers = 8;
-  double seconds = 0.8;
+  int layers = 6;
+  double seconds = 0.3;
+  double time_step = 2.5e-6;  // a quarter of the benchmark's, so the energy balance closes
   int threads = 0;
 };
 
@@ -22,6 +23,7 @@ void RunDemo(const DemoArgs& a) {
   PourSceneOptions scene;
   scene.world.threads = a.threads;
   scene.world.track_energy = true;
+  scene.time_step = a.time_step;
   World world = MakePourScene(JitteredLattice(a.layers, 12345), {}, scene);
   world.Prepare();
   const auto steps = static_cast<std::int64_t>(a.seconds / world.time_step());
@@ -30,9 +32,10 @@ void RunDemo(const DemoArgs& a) {
              world.bodies().size(), steps, world.time_step(), world.thread_count());
   const double e0 = world.Energy().Total();
   const auto start = std::chrono::steady_clock::now();
-  const std::int64_t chunk = std::max<std::int64_t>(1, steps / 8);
-  for (std::int64_t done = 0; done < steps; done += chunk) {
-    const RunStatus status = world.Run(std::min(chunk, steps - done));
+  constexpr int kReports = 6;
+  for (int report = 1; report <= kReports; ++report) {
+    const std::int64_t target = steps * report / kReports;
+    const RunStatus status = world.Run(target - world.step_count());
     if (!status.ok()) {
       fmt::print(stderr, "demo: the run failed at step {}: {}\n", status.step, status.message);
       throw ExitCode{kExitRunFailed};
@@ -50,10 +53,11 @@ void RunDemo(const DemoArgs& a) {
              "coordination {:.2f}\n",
              top, SolidFractionInSlab(world, 2 * r, top - 2 * r), 2 * r, top - 2 * r,
              world.CoordinationNumber());
+  // The balance error is the integrator's: it shrinks with the square of the time step.
   fmt::print("Energy: dissipated {:.4f} J (dashpots {:.4f}, friction {:.4f}); balance error "
-             "{:.2e} J of {:.4f} J released\n",
+             "{:.2e} J ({:.2f}% of the energy released)\n",
              e.Dissipated(), e.flows.dashpot_dissipated, e.flows.friction_dissipated,
-             e.Total() - e0, e.Dissipated());
+             e.Total() - e0, 100.0 * (e.Total() - e0) / std::max(e.Dissipated(), 1e-300));
   fmt::print("Wall time {:.2f} s ({:.3g} particle-steps/s)\n", wall,
              static_cast<double>(world.bodies().size()) * steps / wall);
 }
@@ -67,6 +71,9 @@ void AddDemoCommand(CLI::App& app) {
       ->check(CLI::Range(1, 200))
       ->capture_default_str();
   demo->add_option("--seconds", args->seconds, "Simulated time (s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  demo->add_option("--time-step", args->time_step, "Time step (s)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   demo->add_option("--threads", args->threads, "OpenMP threads (0: all)")->capture_default_str();

@@ -1,5 +1,0 @@
-#include <gtest/gtest.h>
-
-#include "engine/world.h"
-
-TEST(Smoke, Builds) { SUCCEED(); }
