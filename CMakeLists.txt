@@ -19,8 +19,9 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
 endif()
-# sqrt without the errno branch; IEEE semantics (NaN detection, determinism) are kept.
-add_compile_options(-fno-math-errno)
+# sqrt without the errno branch; no fused multiply-add contraction, so that results do not
+# depend on the instruction set (-march) the binary was built for. IEEE semantics are kept.
+add_compile_options(-fno-math-errno -ffp-contract=off)
 if(INTERLOCK_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -51,7 +51,11 @@ BenchResult RunOne(const std::string& label, const std::vector<Vec3>& positions,
                    const std::vector<double>& radii, const PourSceneOptions& scene,
                    std::int64_t steps) {
   World world = MakePourScene(positions, radii, scene);
-  world.Prepare();
+  const auto prepare_start = std::chrono::steady_clock::now();
+  world.Prepare();  // validation, time step and the first neighbour build: not timed below
+  const double prepare_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - prepare_start).count();
+  const double first_build_seconds = world.stage_times().seconds[static_cast<int>(Stage::kNeighbor)];
   world.ResetStageTimes();
   const auto start = std::chrono::steady_clock::now();
   const RunStatus status = world.Run(steps);
@@ -74,6 +78,8 @@ BenchResult RunOne(const std::string& label, const std::vector<Vec3>& positions,
              world.state().pairs.size(), world.ContactCount());
   fmt::print("  engine memory {:.0f} bytes/sphere, peak RSS {:.0f} bytes/sphere\n",
              static_cast<double>(world.MemoryBytes()) / n, PeakRssKiB() * 1024.0 / n);
+  fmt::print("  first neighbour build {:.3f} s (prepare {:.3f} s), {} grid cells\n",
+             first_build_seconds, prepare_seconds, world.neighbor_search().total_cells());
   fmt::print("  loop time {:.3f} s\n", seconds);
   return {static_cast<double>(n) * steps / seconds, world.CoordinationNumber()};
 }
