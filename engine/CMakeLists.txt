@@ -7,6 +7,8 @@ add_library(interlock_engine
   snapshot.cc
   walls.cc
   world.cc
+  world_lists.cc
+  world_observers.cc
   world_step.cc
 )
 target_include_directories(interlock_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -35,6 +35,9 @@ struct PairList {
   std::vector<std::uint8_t> image;    // periodic image code of second relative to first
   std::vector<Vec3> shear;            // shear spring force acting on `first` [N]
   std::vector<std::uint8_t> touching;  // 1 while the surfaces overlap
+  // Index of the pair's contact coefficients (material_first·materials + material_second),
+  // set at each rebuild so that the contact stage reads it in sequence.
+  std::vector<std::uint32_t> coefficients;
   // Pairs are grouped by `first`: those of body i are start[i] .. start[i+1]-1.
   std::vector<std::uint32_t> start;
 
@@ -51,6 +54,7 @@ struct PairList {
     image.resize(n);
     shear.resize(n);
     touching.resize(n);
+    coefficients.resize(n);
   }
   void Clear() { Resize(0); }
 };

@@ -125,6 +125,7 @@ void Fields(IO& io, ModelT& model, StateT& state) {
   io.Field(state.pairs.shear);
   io.Field(state.pairs.touching);
   io.Field(state.pairs.start);
+  io.Field(state.pairs.coefficients);
   io.Field(state.wall_pairs.wall);
   io.Field(state.wall_pairs.body);
   io.Field(state.wall_pairs.shear);

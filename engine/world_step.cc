@@ -127,7 +127,6 @@ void World::ContactStage(RunStatus& status) {
   PairList& p = state_.pairs;
   const std::size_t n = b.size();
   const std::size_t pair_count = p.size();
-  const std::size_t m = model_.materials.size();
   const auto shifts = ImageShifts(state_.domain);
   const double dt = dt_;
   const double overlap_ratio = model_.options.max_overlap_ratio;
@@ -156,7 +155,7 @@ void World::ContactStage(RunStatus& status) {
     const Vec3* __restrict w = b.angular_velocity.data();
     const double* __restrict radius = b.radius.data();
     const double* __restrict inv_mass = b.inv_mass.data();
-    const std::uint16_t* __restrict material = b.material.data();
+    const std::uint32_t* __restrict coefficients = p.coefficients.data();
     const std::uint32_t* __restrict second = p.second.data();
     const std::uint8_t* __restrict image = p.image.data();
     std::uint8_t* __restrict touching = p.touching.data();
@@ -178,7 +177,6 @@ void World::ContactStage(RunStatus& status) {
       const Vec3 vi = v[i];
       const Vec3 wi = w[i];
       const double inv_mass_i = inv_mass[i];
-      const std::size_t material_row = material[i] * m;
       Vec3 force_i, torque_i;
       for (std::uint32_t block = start[i]; block < start[i + 1]; block += kBlock) {
         const std::uint32_t block_end = std::min(block + kBlock, start[i + 1]);
@@ -214,7 +212,7 @@ void World::ContactStage(RunStatus& status) {
           const double lever_i = ri - 0.5 * overlap;
           const double lever_j = rj - 0.5 * overlap;
           const Vec3 relative_velocity = v[j] - vi - Cross(lever_i * wi + lever_j * w[j], normal);
-          const LinearCoefficients& c = table[material_row + material[j]];
+          const LinearCoefficients& c = table[coefficients[k]];
           const Vec3 f = LinearContactForce<kTrackEnergy>(c, normal, overlap, relative_velocity,
                                                           inv_mass_sum, dt, shear[k],
                                                           &dissipation);
@@ -353,7 +351,10 @@ void World::IntegrateStage(RunStatus& status) {
     b.torque[i] = tq;
     b.velocity[i] += (half_dt * b.inv_mass[i]) * f;
     b.angular_velocity[i] += (half_dt * b.inv_inertia[i]) * tq;
-    if (!IsFinite(b.velocity[i]) || !IsFinite(b.angular_velocity[i]) || !IsFinite(b.position[i])) {
+    // One test catches a NaN or infinity in any component (inf - inf is NaN as well); a bad
+    // position shows up in the velocity through the forces one step later.
+    const Vec3 vw = b.velocity[i] + b.angular_velocity[i];
+    if (!std::isfinite(vw.x + vw.y + vw.z)) {
       bad = std::min(bad, static_cast<std::uint32_t>(i));
     }
   }

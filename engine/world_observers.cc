@@ -1,0 +1,84 @@
+// World: observers computed from the state (contacts, energy, memory).
+#include <algorithm>
+
+#include "engine/world.h"
+
+namespace interlock {
+
+std::size_t World::ContactCount() const {
+  std::size_t count = 0;
+  for (std::uint8_t t : state_.pairs.touching) count += t;
+  return count;
+}
+
+double World::CoordinationNumber() const {
+  const std::size_t n = state_.bodies.size();
+  return n ? 2.0 * static_cast<double>(ContactCount()) / static_cast<double>(n) : 0.0;
+}
+
+EnergyReport World::Energy() const {
+  EnergyReport r;
+  const Bodies& b = state_.bodies;
+  const Vec3 g = model_.options.gravity;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    if (b.inv_mass[i] > 0.0) {
+      r.kinetic_translational += 0.5 * SquaredNorm(b.velocity[i]) / b.inv_mass[i];
+    }
+    if (b.inv_inertia[i] > 0.0) {
+      r.kinetic_rotational += 0.5 * SquaredNorm(b.angular_velocity[i]) / b.inv_inertia[i];
+    }
+    if (b.inv_mass[i] > 0.0) r.potential -= b.mass[i] * Dot(g, b.position[i]);
+  }
+  // Strain energy F²/(2k) of the springs of every touching contact.
+  const std::size_t m = model_.materials.size();
+  const auto shifts = ImageShifts(state_.domain);
+  const PairList& p = state_.pairs;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (!p.touching[k]) continue;
+    const std::uint32_t i = p.first[k], j = p.second[k];
+    const LinearCoefficients& c = pair_table_[b.material[i] * m + b.material[j]];
+    const double dist = Norm(b.position[j] - b.position[i] + shifts[p.image[k]]);
+    const double overlap = std::max(0.0, b.radius[i] + b.radius[j] - dist);
+    r.strain += 0.5 * c.kn * overlap * overlap + 0.5 * SquaredNorm(p.shear[k]) / c.ks;
+  }
+  const WallPairList& wp = state_.wall_pairs;
+  WallContactGeometry geo;
+  for (std::size_t k = 0; k < wp.size(); ++k) {
+    if (!wp.touching[k]) continue;
+    const std::uint32_t i = wp.body[k];
+    const LinearCoefficients& c = wall_table_[wp.wall[k]];
+    double overlap = 0.0;
+    if (WallGeometry(model_.walls[wp.wall[k]], state_.walls[wp.wall[k]], state_.domain,
+                     b.position[i], b.radius[i], 0.0, geo)) {
+      overlap = std::max(0.0, geo.overlap);
+    }
+    r.strain += 0.5 * c.kn * overlap * overlap + 0.5 * SquaredNorm(wp.shear[k]) / c.ks;
+  }
+  r.flows = state_.energy;
+  return r;
+}
+
+namespace {
+template <typename T>
+std::size_t Bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+}  // namespace
+
+std::size_t World::MemoryBytes() const {
+  const Bodies& b = state_.bodies;
+  std::size_t bytes = Bytes(b.position) + Bytes(b.velocity) + Bytes(b.angular_velocity) +
+                      Bytes(b.force) + Bytes(b.torque) + Bytes(b.radius) + Bytes(b.inv_mass) +
+                      Bytes(b.inv_inertia) + Bytes(b.mass) + Bytes(b.material) + Bytes(b.id) +
+                      Bytes(b.groups) + Bytes(b.applied_force) + Bytes(state_.position_at_build);
+  const PairList& p = state_.pairs;
+  bytes += Bytes(p.first) + Bytes(p.second) + Bytes(p.image) + Bytes(p.shear) + Bytes(p.touching) +
+           Bytes(p.coefficients) + Bytes(p.start);
+  const WallPairList& w = state_.wall_pairs;
+  bytes += Bytes(w.wall) + Bytes(w.body) + Bytes(w.shear) + Bytes(w.touching);
+  for (const auto& f : force_buffers_) bytes += Bytes(f);
+  for (const auto& f : torque_buffers_) bytes += Bytes(f);
+  return bytes + search_.MemoryBytes();
+}
+
+}  // namespace interlock
