@@ -192,6 +192,11 @@ void World::ContactStage(RunStatus& status) {
           hit_dist_sq[hits] = dist_sq;
           hits += in_contact;
           if (touching[k] > static_cast<std::uint8_t>(in_contact)) {  // contact just ended
+            // The shear spring is released with the contact: its energy leaves the system
+            // (booked with friction, where PFC books the shear work).
+            if constexpr (kTrackEnergy) {
+              dissipation.slip += 0.5 * SquaredNorm(shear[k]) / table[coefficients[k]].ks;
+            }
             touching[k] = 0;
             shear[k] = Vec3{};
           }
@@ -274,6 +279,9 @@ void World::WallStage() {
                                      b.position[i], b.radius[i], 0.0, g);
       if (!near || g.overlap <= 0.0 || b.inv_mass[i] == 0.0) {
         if (wp.touching[k]) {
+          if constexpr (kTrackEnergy) {
+            dissipation.slip += 0.5 * SquaredNorm(wp.shear[k]) / wall_table_[w].ks;
+          }
           wp.touching[k] = 0;
           wp.shear[k] = Vec3{};
         }
