@@ -34,6 +34,7 @@ void Bodies::Permute(const std::vector<std::uint32_t>& order) {
   PermuteArray(material, order);
   PermuteArray(id, order);
   PermuteArray(groups, order);
+  PermuteArray(kinematic, order);
 }
 
 void Bodies::Reserve(std::size_t n) {
@@ -50,6 +51,7 @@ void Bodies::Reserve(std::size_t n) {
   id.reserve(n);
   groups.reserve(n);
   applied_force.reserve(n);
+  kinematic.reserve(n);
 }
 
 }  // namespace interlock

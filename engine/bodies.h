@@ -32,6 +32,7 @@ struct Bodies {
   std::vector<BodyId> id;             // stable id
   std::vector<std::uint32_t> groups;  // bit mask of group tags (Model::group_names)
   std::vector<Vec3> applied_force;    // user force added every step [N] (e.g. a surcharge)
+  std::vector<std::uint8_t> kinematic;  // 1: moves at its velocity, unaffected by forces
 
   std::size_t size() const { return position.size(); }
 

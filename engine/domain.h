@@ -28,6 +28,7 @@ struct Domain {
       t -= length * std::floor(t / length);
       if (t >= length) t = 0.0;  // floor rounding at the top edge
       p[a] = lower[a] + t;
+      if (p[a] >= upper[a]) p[a] = lower[a];  // lower + t can round up to upper
     }
     return p;
   }

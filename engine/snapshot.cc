@@ -16,7 +16,7 @@ namespace interlock {
 namespace {
 
 constexpr char kMagic[8] = {'I', 'L', 'S', 'N', 'A', 'P', '\0', '\0'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
 
 class Writer {
  public:
@@ -47,7 +47,15 @@ class Writer {
 
 class Reader {
  public:
-  Reader(std::istream& in, const std::string& path) : in_(in), path_(path) {}
+  Reader(std::istream& in, const std::string& path) : in_(in), path_(path) {
+    in_.seekg(0, std::ios::end);
+    size_ = static_cast<std::uint64_t>(in_.tellg());
+    in_.seekg(0, std::ios::beg);
+  }
+  // Bytes not yet read: an array count is checked against it before anything is allocated.
+  std::uint64_t Remaining() {
+    return size_ - static_cast<std::uint64_t>(in_.tellg());
+  }
   template <typename T>
   void Get(T& value) {
     static_assert(std::is_trivially_copyable_v<T>);
@@ -58,7 +66,7 @@ class Reader {
   void Get(std::vector<T>& values) {
     std::uint64_t n = 0;
     Get(n);
-    if (n > (std::uint64_t{1} << 36)) Fail("implausible array length");
+    if (n > Remaining() / sizeof(T)) Fail("an array is longer than the rest of the file");
     values.resize(n);
     in_.read(reinterpret_cast<char*>(values.data()), static_cast<std::streamsize>(n * sizeof(T)));
     Check();
@@ -66,7 +74,7 @@ class Reader {
   void Get(std::string& s) {
     std::uint64_t n = 0;
     Get(n);
-    if (n > (1u << 20)) Fail("implausible string length");
+    if (n > (1u << 20) || n > Remaining()) Fail("implausible string length");
     s.resize(n);
     in_.read(s.data(), static_cast<std::streamsize>(n));
     Check();
@@ -81,6 +89,7 @@ class Reader {
   }
   std::istream& in_;
   std::string path_;
+  std::uint64_t size_ = 0;
 };
 
 // One function lists the fields for both directions, so reading and writing cannot drift apart.
@@ -103,7 +112,7 @@ void Fields(IO& io, ModelT& model, StateT& state) {
   io.PairProperties(model.pair_properties);
   io.Walls(model.walls);
 
-  io.Field(state.domain);
+  io.Domain(state.domain);
   auto& b = state.bodies;
   io.Field(b.position);
   io.Field(b.velocity);
@@ -118,6 +127,7 @@ void Fields(IO& io, ModelT& model, StateT& state) {
   io.Field(b.id);
   io.Field(b.groups);
   io.Field(b.applied_force);
+  io.Field(b.kinematic);
   io.Field(state.walls);
   io.Field(state.pairs.first);
   io.Field(state.pairs.second);
@@ -139,18 +149,44 @@ void Fields(IO& io, ModelT& model, StateT& state) {
   io.Field(state.energy);
 }
 
+// Structs with padding (enums, bools) are written field by field so that the file holds no
+// uninitialised bytes and the same state always gives the same file.
+template <typename IO, typename ContactT>
+void ContactFields(IO& io, ContactT& c) {
+  io.Field(c.normal_stiffness);
+  io.Field(c.shear_stiffness);
+  io.Field(c.friction);
+  io.Field(c.damping_input);
+  io.Field(c.normal_damping);
+  io.Field(c.shear_damping);
+  io.Field(c.dashpot_mode);
+}
+
+template <typename IO, typename DomainT>
+void DomainFields(IO& io, DomainT& d) {
+  io.Field(d.lower);
+  io.Field(d.upper);
+  for (int a = 0; a < 3; ++a) {
+    std::uint8_t p = d.periodic[a];
+    io.Field(p);
+    if constexpr (!std::is_const_v<DomainT>) d.periodic[a] = p != 0;
+  }
+}
+
 struct SaveIO {
   Writer& w;
   template <typename T>
   void Field(const T& v) {
     w.Put(v);
   }
+  void Contact(const ContactProperties& c) { ContactFields(*this, c); }
+  void Domain(const interlock::Domain& d) { DomainFields(*this, d); }
   void Materials(const std::vector<Material>& materials) {
     w.Put<std::uint64_t>(materials.size());
     for (const Material& m : materials) {
       w.Put(m.name);
       w.Put(m.density);
-      w.Put(m.contact);
+      Contact(m.contact);
     }
   }
   void PairProperties(const std::unordered_map<std::uint32_t, ContactProperties>& pairs) {
@@ -161,7 +197,7 @@ struct SaveIO {
     w.Put<std::uint64_t>(sorted.size());
     for (const auto& [key, props] : sorted) {
       w.Put(key);
-      w.Put(props);
+      Contact(props);
     }
   }
   void Walls(const std::vector<WallSpec>& walls) {
@@ -176,7 +212,7 @@ struct SaveIO {
       w.Put(s.half_u);
       w.Put(s.half_v);
       w.Put(s.velocity);
-      w.Put(s.contact);
+      Contact(s.contact);
     }
   }
 };
@@ -187,6 +223,8 @@ struct LoadIO {
   void Field(T& v) {
     r.Get(v);
   }
+  void Contact(ContactProperties& c) { ContactFields(*this, c); }
+  void Domain(interlock::Domain& d) { DomainFields(*this, d); }
   void Materials(std::vector<Material>& materials) {
     std::uint64_t n = 0;
     r.Get(n);
@@ -195,7 +233,7 @@ struct LoadIO {
     for (Material& m : materials) {
       r.Get(m.name);
       r.Get(m.density);
-      r.Get(m.contact);
+      Contact(m.contact);
     }
   }
   void PairProperties(std::unordered_map<std::uint32_t, ContactProperties>& pairs) {
@@ -206,7 +244,7 @@ struct LoadIO {
       std::uint32_t key = 0;
       ContactProperties props;
       r.Get(key);
-      r.Get(props);
+      Contact(props);
       pairs[key] = props;
     }
   }
@@ -225,10 +263,56 @@ struct LoadIO {
       r.Get(s.half_u);
       r.Get(s.half_v);
       r.Get(s.velocity);
-      r.Get(s.contact);
+      Contact(s.contact);
     }
   }
 };
+
+// Array lengths that must agree, checked before the world is rebuilt from them.
+void CheckConsistent(const Model& model, const State& state, Reader& r) {
+  const Bodies& b = state.bodies;
+  const std::size_t n = b.position.size();
+  const bool bodies_ok = b.velocity.size() == n && b.angular_velocity.size() == n &&
+                         b.force.size() == n && b.torque.size() == n && b.radius.size() == n &&
+                         b.inv_mass.size() == n && b.inv_inertia.size() == n &&
+                         b.mass.size() == n && b.material.size() == n && b.id.size() == n &&
+                         b.groups.size() == n && b.applied_force.size() == n &&
+                         b.kinematic.size() == n;
+  if (!bodies_ok) r.Fail("body arrays of different lengths");
+  for (std::uint16_t m : b.material) {
+    if (m >= model.materials.size()) r.Fail("a body refers to an unknown material");
+  }
+  if (state.walls.size() != model.walls.size()) r.Fail("wall state and wall list differ");
+  const PairList& p = state.pairs;
+  const std::size_t pairs = p.first.size();
+  if (p.second.size() != pairs || p.image.size() != pairs || p.shear.size() != pairs ||
+      p.touching.size() != pairs || p.coefficients.size() != pairs) {
+    r.Fail("pair arrays of different lengths");
+  }
+  const std::size_t materials = model.materials.size();
+  for (std::size_t k = 0; k < pairs; ++k) {
+    if (p.first[k] >= n || p.second[k] >= n || p.image[k] >= 27 ||
+        p.coefficients[k] >= materials * materials) {
+      r.Fail("a pair refers to a body, image or material that does not exist");
+    }
+  }
+  if (state.lists_valid) {
+    if (p.start.size() != n + 1 || state.position_at_build.size() != n) {
+      r.Fail("neighbour-list index does not match the bodies");
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p.start[i] > p.start[i + 1] || p.start[i + 1] > pairs) r.Fail("corrupt pair index");
+    }
+  }
+  const WallPairList& w = state.wall_pairs;
+  if (w.body.size() != w.wall.size() || w.shear.size() != w.wall.size() ||
+      w.touching.size() != w.wall.size()) {
+    r.Fail("wall pair arrays of different lengths");
+  }
+  for (std::size_t k = 0; k < w.wall.size(); ++k) {
+    if (w.wall[k] >= model.walls.size() || w.body[k] >= n) r.Fail("a wall pair is out of range");
+  }
+}
 
 }  // namespace
 
@@ -258,6 +342,7 @@ World World::LoadSnapshot(const std::string& path) {
   State state;
   LoadIO io{r};
   Fields(io, model, state);
+  CheckConsistent(model, state, r);
   World world(model.options, state.domain);
   world.model_ = std::move(model);
   world.state_ = std::move(state);

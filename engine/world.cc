@@ -69,32 +69,41 @@ void World::SetPairProperties(MaterialId a, MaterialId b, const ContactPropertie
 BodyId World::AddSphere(const SphereSpec& sphere) {
   Bodies& b = state_.bodies;
   const BodyId id = state_.next_id++;
-  // Mass from the material unless given; validated (with a clear message) in Prepare().
-  double mass = sphere.mass;
-  if (mass == 0.0 && sphere.material < model_.materials.size()) {
-    mass = model_.materials[sphere.material].density * 4.0 / 3.0 * std::numbers::pi *
-           sphere.radius * sphere.radius * sphere.radius;
-  }
-  const double inertia = 0.4 * mass * sphere.radius * sphere.radius;  // solid sphere
-  const double scale = model_.options.mass_scale;
   b.position.push_back(sphere.position);
   b.velocity.push_back(sphere.velocity);
   b.angular_velocity.push_back(sphere.angular_velocity);
   b.force.push_back({});
   b.torque.push_back({});
   b.radius.push_back(sphere.radius);
-  b.inv_mass.push_back(sphere.kinematic || !(mass > 0.0) ? 0.0 : 1.0 / (mass * scale));
-  b.inv_inertia.push_back(sphere.kinematic || !(inertia > 0.0) ? 0.0 : 1.0 / (inertia * scale));
-  b.mass.push_back(mass);
+  // Mass 0 means "from the material density"; masses and inertias are resolved (and
+  // validated, with a clear message) in Prepare(), when every material is known.
+  b.mass.push_back(sphere.mass);
+  b.inv_mass.push_back(0.0);
+  b.inv_inertia.push_back(0.0);
   b.material.push_back(sphere.material);
   b.id.push_back(id);
   b.groups.push_back(sphere.groups);
   b.applied_force.push_back({});
+  b.kinematic.push_back(sphere.kinematic ? 1 : 0);
   state_.lists_valid = false;
   state_.forces_valid = false;
   prepared_ = false;
   search_configured_ = false;
   return id;
+}
+
+void World::ResolveMasses() {
+  Bodies& b = state_.bodies;
+  const double scale = model_.options.mass_scale;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const double r = b.radius[i];
+    if (b.mass[i] == 0.0) {
+      b.mass[i] = model_.materials[b.material[i]].density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    }
+    const double inertia = 0.4 * b.mass[i] * r * r;  // solid sphere
+    b.inv_mass[i] = b.kinematic[i] ? 0.0 : 1.0 / (b.mass[i] * scale);
+    b.inv_inertia[i] = b.kinematic[i] ? 0.0 : 1.0 / (inertia * scale);
+  }
 }
 
 WallId World::AddWall(const WallSpec& wall) {
@@ -193,6 +202,38 @@ void World::ComputeTimeStep() {
   }
 }
 
+double World::SkinFor(const Domain& d) const {
+  const WorldOptions& o = model_.options;
+  const Bodies& b = state_.bodies;
+  double r_max = 0.0, r_sum = 0.0;
+  for (double r : b.radius) {
+    r_max = std::max(r_max, r);
+    r_sum += r;
+  }
+  double skin = o.skin > 0.0 ? o.skin : (b.size() ? 0.2 * r_sum / b.size() : 0.0);
+  const Vec3 length = d.Lengths();
+  for (int a = 0; a < 3; ++a) {
+    if (!d.periodic[a] || b.size() == 0) continue;
+    // Two largest diameters: below that a sphere could touch two images of another.
+    if (length[a] < 4.0 * r_max) {
+      throw InputError("domain length[" + std::to_string(a) + "]", FormatNumber(length[a]),
+                       "a periodic length must be at least two largest diameters (" +
+                           FormatNumber(4.0 * r_max) + " m)");
+    }
+    // The pair list also needs each pair within reach of one image only.
+    const double room = 0.5 * length[a] - 2.0 * r_max;
+    if (skin > room) {
+      if (o.skin > 0.0) {
+        throw InputError("options.skin", FormatNumber(o.skin),
+                         "too large for the periodic length " + FormatNumber(length[a]) +
+                             " m; at most " + FormatNumber(room));
+      }
+      skin = room;
+    }
+  }
+  return skin;
+}
+
 void World::Prepare() {
   const WorldOptions& o = model_.options;
   o.Validate();
@@ -215,7 +256,6 @@ void World::Prepare() {
   for (std::size_t w = 0; w < model_.walls.size(); ++w) {
     model_.walls[w].Validate("wall " + std::to_string(w) + " '" + model_.walls[w].name + "'");
   }
-  double r_max = 0.0, r_sum = 0.0;
   for (std::size_t i = 0; i < b.size(); ++i) {
     const std::string where = BodyName(b, i);
     if (!(b.radius[i] > 0.0) || !std::isfinite(b.radius[i])) {
@@ -226,8 +266,9 @@ void World::Prepare() {
                        "unknown material id (" + std::to_string(model_.materials.size()) +
                            " defined)");
     }
-    if (!(b.mass[i] > 0.0) || !std::isfinite(b.mass[i])) {
-      throw InputError(where + " mass", FormatNumber(b.mass[i]), "must be positive");
+    if (!(b.mass[i] >= 0.0) || !std::isfinite(b.mass[i])) {
+      throw InputError(where + " mass", FormatNumber(b.mass[i]),
+                       "must be positive (or 0 for the material's density)");
     }
     if (!IsFinite(b.position[i]) || !IsFinite(b.velocity[i])) {
       throw InputError(where + " position", FormatNumber(b.position[i].x),
@@ -242,33 +283,12 @@ void World::Prepare() {
                              FormatNumber(d.upper[a]) + "]");
       }
     }
-    r_max = std::max(r_max, b.radius[i]);
-    r_sum += b.radius[i];
   }
+  ResolveMasses();
   ResolveContactTables();
   ComputeTimeStep();
 
-  skin_ = o.skin > 0.0 ? o.skin : (b.size() ? 0.2 * r_sum / b.size() : 0.0);
-  const Vec3 length = d.Lengths();
-  for (int a = 0; a < 3; ++a) {
-    if (!d.periodic[a] || b.size() == 0) continue;
-    // Two largest diameters: below that a sphere could touch two images of another.
-    if (length[a] < 4.0 * r_max) {
-      throw InputError("domain length[" + std::to_string(a) + "]", FormatNumber(length[a]),
-                       "a periodic length must be at least two largest diameters (" +
-                           FormatNumber(4.0 * r_max) + " m)");
-    }
-    // The pair list also needs each pair within reach of one image only.
-    const double room = 0.5 * length[a] - 2.0 * r_max;
-    if (skin_ > room) {
-      if (o.skin > 0.0) {
-        throw InputError("options.skin", FormatNumber(o.skin),
-                         "too large for the periodic length " + FormatNumber(length[a]) +
-                             " m; at most " + FormatNumber(room));
-      }
-      skin_ = room;
-    }
-  }
+  skin_ = SkinFor(d);
 
   threads_ = o.threads > 0 ? o.threads : omp_get_max_threads();
   force_buffers_.assign(threads_ - 1, std::vector<Vec3>(b.size()));
@@ -285,7 +305,8 @@ void World::Prepare() {
     search_configured_ = true;
   }
   prepared_ = true;
-  if (!state_.lists_valid) RebuildLists();
+  if (!state_.lists_valid || rebuild_pending_) RebuildLists();
+  rebuild_pending_ = false;
   if (!state_.forces_valid) ComputeInitialForces();
 }
 
@@ -311,6 +332,16 @@ void World::SetAppliedForce(BodyId id, const Vec3& force) {
 }
 
 void World::ResizeDomain(const Vec3& lower, const Vec3& upper, bool remap_positions) {
+  Domain resized = state_.domain;
+  resized.lower = lower;
+  resized.upper = upper;
+  for (int a = 0; a < 3; ++a) {
+    if (!(upper[a] > lower[a])) {
+      throw InputError("domain upper[" + std::to_string(a) + "]", FormatNumber(upper[a]),
+                       "must exceed lower = " + FormatNumber(lower[a]));
+    }
+  }
+  const double skin = SkinFor(resized);  // validates the new periodic lengths first
   Domain& d = state_.domain;
   if (remap_positions) {
     for (Vec3& p : state_.bodies.position) {
@@ -321,13 +352,20 @@ void World::ResizeDomain(const Vec3& lower, const Vec3& upper, bool remap_positi
       }
     }
   }
-  d.lower = lower;
-  d.upper = upper;
-  state_.lists_valid = false;  // cells and images change: rebuild (history is kept)
+  d = resized;
+  // Cells and images change: the lists are rebuilt, keeping the contact history. The skin may
+  // have to shrink so that a pair still reaches only one periodic image.
+  rebuild_pending_ = true;
   if (prepared_) {
-    // Keep contact history across the resize: rebuild now with transfer.
-    state_.lists_valid = true;
-    RebuildLists();
+    if (skin != skin_) {
+      skin_ = skin;
+      search_configured_ = false;
+      prepared_ = false;
+      Prepare();
+    } else {
+      RebuildLists();
+      rebuild_pending_ = false;
+    }
   }
 }
 

@@ -135,6 +135,8 @@ class World {
   static World LoadSnapshot(const std::string& path);
 
  private:
+  void ResolveMasses();
+  double SkinFor(const Domain& domain) const;  // validates periodic lengths
   void ResolveContactTables();
   void ComputeTimeStep();
   void RebuildLists();
@@ -166,6 +168,7 @@ class World {
   std::vector<LinearCoefficients> wall_table_;  // one per wall
   NeighborSearch search_;
   bool search_configured_ = false;
+  bool rebuild_pending_ = false;  // the domain changed: rebuild at the next Prepare()
   double max_displacement_sq_ = 0.0;  // since the last rebuild, from the predict stage
   StageTimes times_;
 

@@ -377,12 +377,12 @@ void World::IntegrateStage(RunStatus& status) {
     e.damping_dissipated += damping_dissipated;
     e.applied_work += applied_work;
   }
-  if (bad != kNoBody) {
+  if (bad != kNoBody && status.ok()) {
     status.anomaly = Anomaly::kNotFinite;
     status.body = b.id[bad];
     status.message = "body " + std::to_string(b.id[bad]) +
-                     " has a non-finite position or velocity: the run blew up. Reduce the time "
-                     "step (now " + FormatNumber(dt) + " s, critical " +
+                     " has a non-finite velocity: the run blew up (or an applied force is not "
+                     "finite). Reduce the time step (now " + FormatNumber(dt) + " s, critical " +
                      FormatNumber(critical_dt_) + " s) or check the contact stiffnesses.";
   }
 }

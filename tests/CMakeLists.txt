@@ -1,7 +1,33 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(engine_tests
-  engine/smoke_test.cc
+  engine/neighbor_search_test.cc
+  engine/snapshot_test.cc
+  engine/determinism_test.cc
+  engine/bad_input_test.cc
+  engine/walls_test.cc
+  engine/anomaly_test.cc
+  engine/domain_test.cc
 )
 target_link_libraries(engine_tests PRIVATE interlock_study GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
+
+# Physics validation against closed-form results (Chung & Ooi 2011 impacts, free fall, energy
+# and momentum conservation). Each test runs in seconds.
+add_executable(engine_validation_tests
+  engine/validation/impact_test.cc
+  engine/validation/free_fall_test.cc
+  engine/validation/energy_conservation_test.cc
+  engine/validation/periodic_momentum_test.cc
+)
+target_link_libraries(engine_validation_tests PRIVATE interlock_study GTest::gtest_main)
+gtest_discover_tests(engine_validation_tests DISCOVERY_TIMEOUT 60)
+
+# Slow validation (minutes): random packings poured under gravity. Excluded from quick runs with
+# `ctest -LE long`; run alone with `ctest -L long`.
+add_executable(engine_long_tests
+  engine/validation/packing_test.cc
+)
+target_link_libraries(engine_long_tests PRIVATE interlock_study GTest::gtest_main)
+add_test(NAME engine_long_tests COMMAND engine_long_tests)
+set_tests_properties(engine_long_tests PROPERTIES LABELS long TIMEOUT 3600)
