@@ -44,6 +44,12 @@ if(NOT INTERLOCK_GIT_REVISION)
 endif()
 
 add_subdirectory(engine)
+# Component folders each own their CMakeLists.txt (one target per folder).
+foreach(component study/config study/store optimizers)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${component}/CMakeLists.txt)
+    add_subdirectory(${component})
+  endif()
+endforeach()
 add_subdirectory(study)
 
 if(INTERLOCK_BUILD_TESTS)

@@ -146,14 +146,15 @@ class World {
   void ComputeInitialForces();
 
   template <bool kTrackEnergy>
-  void StepImpl(RunStatus& status);
+  void StepImpl(RunStatus& status, bool run_on);
   template <bool kTrackEnergy>
   void ContactStage(RunStatus& status);
   template <bool kTrackEnergy>
   void WallStage();
   template <bool kTrackEnergy>
-  void IntegrateStage(RunStatus& status);
+  void IntegrateStage(RunStatus& status, bool run_on);
   void PredictStage(RunStatus& status);
+  void FinishPredict(double max_displacement_sq, std::uint32_t runaway, RunStatus& status);
 
   Model model_;
   State state_;
@@ -170,6 +171,10 @@ class World {
   bool search_configured_ = false;
   bool rebuild_pending_ = false;  // the domain changed: rebuild at the next Prepare()
   double max_displacement_sq_ = 0.0;  // since the last rebuild, from the predict stage
+  // Inside Run(), the integrate pass also performs the next step's predict; its findings
+  // (a runaway body) belong to that next step.
+  bool predicted_ = false;
+  RunStatus pending_status_;
   StageTimes times_;
 
   // Per-thread scratch of the force stages: thread t > 0 accumulates into buffer t-1.

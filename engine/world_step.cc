@@ -23,23 +23,44 @@ inline std::size_t ChunkBegin(std::size_t n, int t, int threads) {
   return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
 }
 
-}  // namespace
-
-RunStatus World::Step() {
-  if (!prepared_) Prepare();
-  RunStatus status;
-  if (model_.options.track_energy) {
-    StepImpl<true>(status);
-  } else {
-    StepImpl<false>(status);
-  }
-  return status;
+// The first half of a velocity Verlet step for body i: half kick with the forces f, tq of the
+// last step, clear them for the contact stage, drift. Shared by the predict stage and by the
+// integrate stage when it runs straight on into the next step (World::Run), so that both give
+// the same bits. Returns the squared displacement since the last rebuild.
+inline double PredictBody(Bodies& b, const Vec3* position_at_build, std::size_t i, const Vec3& f,
+                          const Vec3& tq, double dt, double travel_ratio_sq,
+                          std::uint32_t& runaway) {
+  const double half_dt = 0.5 * dt;
+  const Vec3 v = b.velocity[i] + (half_dt * b.inv_mass[i]) * f;
+  b.velocity[i] = v;
+  b.angular_velocity[i] += (half_dt * b.inv_inertia[i]) * tq;
+  b.force[i] = Vec3{};
+  b.torque[i] = Vec3{};
+  const Vec3 step = dt * v;
+  b.position[i] += step;
+  const double r = b.radius[i];
+  if (SquaredNorm(step) > travel_ratio_sq * r * r) runaway = std::min(runaway, std::uint32_t(i));
+  return SquaredNorm(b.position[i] - position_at_build[i]);
 }
 
+}  // namespace
+
+RunStatus World::Step() { return Run(1); }
+
 RunStatus World::Run(std::int64_t steps) {
+  if (!prepared_) Prepare();
   RunStatus status;
   for (std::int64_t k = 0; k < steps; ++k) {
-    status = Step();
+    // Inside a run, each step's integrate pass goes straight on into the next step's predict
+    // (one sweep over the bodies instead of two); the last step of the run stops at the
+    // synchronous state that observers and snapshots see.
+    const bool run_on = k + 1 < steps;
+    status = RunStatus{};
+    if (model_.options.track_energy) {
+      StepImpl<true>(status, run_on);
+    } else {
+      StepImpl<false>(status, run_on);
+    }
     if (!status.ok()) break;
   }
   return status;
@@ -56,14 +77,20 @@ void World::ComputeInitialForces() {
   RunStatus ignored;
   ContactStage<false>(ignored);
   WallStage<false>();
-  IntegrateStage<false>(ignored);
+  IntegrateStage<false>(ignored, false);
   dt_ = dt;
   state_.forces_valid = true;
 }
 
 template <bool kTrackEnergy>
-void World::StepImpl(RunStatus& status) {
-  PredictStage(status);
+void World::StepImpl(RunStatus& status, bool run_on) {
+  if (predicted_) {  // the previous step's integrate pass already did this step's predict
+    predicted_ = false;
+    status = pending_status_;
+    pending_status_ = RunStatus{};
+  } else {
+    PredictStage(status);
+  }
   {
     const double half_skin = 0.5 * skin_;
     bool rebuild = max_displacement_sq_ > half_skin * half_skin;
@@ -75,7 +102,7 @@ void World::StepImpl(RunStatus& status) {
   }
   ContactStage<kTrackEnergy>(status);
   WallStage<kTrackEnergy>();
-  IntegrateStage<kTrackEnergy>(status);
+  IntegrateStage<kTrackEnergy>(status, run_on && status.ok());
   state_.time += dt_;
   state_.step++;
   if (!status.ok()) status.step = state_.step;
@@ -86,7 +113,6 @@ void World::PredictStage(RunStatus& status) {
   Bodies& b = state_.bodies;
   const std::size_t n = b.size();
   const double dt = dt_;
-  const double half_dt = 0.5 * dt;
   const double travel_ratio_sq =
       model_.options.max_step_travel_ratio * model_.options.max_step_travel_ratio;
   double max_sq = 0.0;
@@ -94,19 +120,17 @@ void World::PredictStage(RunStatus& status) {
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : max_sq) \
     reduction(min : runaway)
   for (std::size_t i = 0; i < n; ++i) {
-    Vec3 v = b.velocity[i] + (half_dt * b.inv_mass[i]) * b.force[i];
-    b.velocity[i] = v;
-    b.angular_velocity[i] += (half_dt * b.inv_inertia[i]) * b.torque[i];
-    // The forces of the last step are spent: clear them for the contact stage.
-    b.force[i] = Vec3{};
-    b.torque[i] = Vec3{};
-    const Vec3 step = dt * v;
-    b.position[i] += step;
-    const double r = b.radius[i];
-    if (SquaredNorm(step) > travel_ratio_sq * r * r) runaway = std::min(runaway, std::uint32_t(i));
-    max_sq = std::max(max_sq, SquaredNorm(b.position[i] - state_.position_at_build[i]));
+    const Vec3 f = b.force[i], tq = b.torque[i];
+    max_sq = std::max(max_sq, PredictBody(b, state_.position_at_build.data(), i, f, tq, dt,
+                                          travel_ratio_sq, runaway));
   }
-  max_displacement_sq_ = max_sq;
+  FinishPredict(max_sq, runaway, status);
+}
+
+void World::FinishPredict(double max_displacement_sq, std::uint32_t runaway, RunStatus& status) {
+  Bodies& b = state_.bodies;
+  const double dt = dt_;
+  max_displacement_sq_ = max_displacement_sq;
   for (WallState& w : state_.walls) w.displacement += dt * w.velocity;
   if (runaway != kNoBody && status.ok()) {
     status.anomaly = Anomaly::kRunaway;
@@ -313,7 +337,7 @@ void World::WallStage() {
 }
 
 template <bool kTrackEnergy>
-void World::IntegrateStage(RunStatus& status) {
+void World::IntegrateStage(RunStatus& status, bool run_on) {
   StageClock clock(times_, Stage::kIntegrate);
   Bodies& b = state_.bodies;
   const std::size_t n = b.size();
@@ -322,10 +346,13 @@ void World::IntegrateStage(RunStatus& status) {
   const Vec3 gravity = model_.options.gravity;
   const double alpha = model_.options.local_damping;
   const int buffers = threads_ - 1;
-  std::uint32_t bad = kNoBody;
-  double damping_dissipated = 0.0, applied_work = 0.0;
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(min : bad) \
-    reduction(+ : damping_dissipated, applied_work)
+  const double travel_ratio_sq =
+      model_.options.max_step_travel_ratio * model_.options.max_step_travel_ratio;
+  const Vec3* position_at_build = state_.position_at_build.data();
+  std::uint32_t bad = kNoBody, runaway = kNoBody;
+  double damping_dissipated = 0.0, applied_work = 0.0, max_sq = 0.0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(min : bad, runaway) \
+    reduction(+ : damping_dissipated, applied_work) reduction(max : max_sq)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f = b.force[i];
     Vec3 tq = b.torque[i];
@@ -365,6 +392,14 @@ void World::IntegrateStage(RunStatus& status) {
     if (!std::isfinite(vw.x + vw.y + vw.z)) {
       bad = std::min(bad, static_cast<std::uint32_t>(i));
     }
+    if (run_on) {
+      max_sq = std::max(max_sq, PredictBody(b, position_at_build, i, f, tq, dt, travel_ratio_sq,
+                                            runaway));
+    }
+  }
+  if (run_on) {
+    predicted_ = true;
+    FinishPredict(max_sq, runaway, pending_status_);
   }
   if constexpr (kTrackEnergy) {
     EnergyLedger& e = state_.energy;

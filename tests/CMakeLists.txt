@@ -31,3 +31,10 @@ add_executable(engine_long_tests
 target_link_libraries(engine_long_tests PRIVATE interlock_study GTest::gtest_main)
 add_test(NAME engine_long_tests COMMAND engine_long_tests)
 set_tests_properties(engine_long_tests PROPERTIES LABELS long TIMEOUT 3600)
+
+# Component test folders own their CMakeLists.txt.
+foreach(component study optimizers)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
+    add_subdirectory(${component})
+  endif()
+endforeach()

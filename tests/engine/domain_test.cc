@@ -333,14 +333,15 @@ TEST(ResizeDomain, ImageSceneControlFindsTheContact) {
   RecordProperty("contact_steps", std::to_string(t.contact_steps));
 }
 
-// After ResizeDomain shrinks a periodic axis, the skin chosen for the old box (here 1 mm) must
-// be capped to the new room L/2 - 2 r (0.5 mm); otherwise a pair comes into contact through
+// After ResizeDomain shrinks a periodic axis, the skin chosen for the old box (here 0.5 mm) must
+// be capped to the new room L/2 - 2 r (0.4 mm); otherwise a pair comes into contact through
 // the periodic image the list does not hold, and the contact is missed until the next rebuild.
 TEST(ResizeDomain, ShrunkBoxFindsContactsThroughTheOtherImage) {
   World world = ImageScene::Make(0.05);
   world.Prepare();
-  ASSERT_NEAR(world.skin(), 0.001, 1e-12);
-  world.ResizeDomain({0.0, 0.0, 0.0}, {0.021, 0.05, 0.05}, false);
+  ASSERT_NEAR(world.skin(), 0.0005, 1e-12);
+  world.ResizeDomain({0.0, 0.0, 0.0}, {0.0208, 0.05, 0.05}, false);
+  ASSERT_NEAR(world.skin(), 0.0004, 1e-12);
   const auto t = ImageScene::Run(world, 200);
   EXPECT_GT(t.contact_steps, 5) << "the collision through the periodic image was not seen";
   EXPECT_LT(t.max_overlap, 4e-5) << "the spheres went through each other";

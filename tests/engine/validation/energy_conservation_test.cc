@@ -29,7 +29,10 @@ constexpr int kSpheres = 100;
 constexpr double kBox = 0.064;       // periodic length [m]: solid fraction 0.20
 constexpr double kSpeed = 0.5;       // velocity components uniform in ±kSpeed [m/s]
 constexpr std::int64_t kSteps = 100000;
-constexpr double kSafety = 0.1;      // dt = 0.1 × the critical time step
+// dt = 0.05 × the critical time step (about 30 steps per contact): at 0.1 × the largest
+// deviation over 1e5 steps is 0.4e-3 to 1.2e-3 depending on the trajectory (chaotic: the skin
+// alone changes it), too close to the 1e-3 bound to be a stable test.
+constexpr double kSafety = 0.05;
 
 struct GasResult {
   double initial = 0.0;         // kinetic + strain at the start [J]

@@ -1,0 +1,57 @@
+// EvaluationRecord: one finished evaluation of a study — a design point run with its
+// replicates — as the result store keeps it.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace interlock {
+
+enum class EvaluationStatus : std::int32_t {
+  kOk = 0,
+  kFailed = 1,  // the virtual test failed (numerical anomaly, infeasible specimen...); message says why
+};
+
+// A named time series of a replicate (rut against cycle, force against extension...).
+struct TimeSeries {
+  std::string name;        // "rut_vs_cycle"
+  std::string x_label;     // "cycle"
+  std::string y_label;     // "rut [m]"
+  std::vector<double> x;
+  std::vector<double> y;
+};
+
+struct ReplicateResult {
+  std::uint64_t seed = 0;   // packing seed; replicate k uses seed(k) at every point (common random numbers)
+  double value = 0.0;       // objective value of this replicate
+  std::map<std::string, double> metrics;  // every metric the test reported
+  std::vector<TimeSeries> series;
+  double wall_seconds = 0.0;
+  EvaluationStatus status = EvaluationStatus::kOk;
+  std::string message;
+};
+
+struct EvaluationRecord {
+  std::int64_t index = 0;            // 0, 1, 2 ... in the order evaluations finished
+  std::string phase;                 // "design", "search", "confirm", "single"...
+  std::vector<double> point;         // design variables in the order of the study's design
+  std::vector<std::string> labels;   // categorical choices as text, "" for numeric variables
+  std::vector<ReplicateResult> replicates;
+  double objective = 0.0;            // mean over the replicates that succeeded
+  double std_dev = 0.0;              // sample standard deviation (0 for one replicate)
+  double std_error = 0.0;            // std_dev / sqrt(n)
+  EvaluationStatus status = EvaluationStatus::kOk;  // kFailed when no replicate succeeded
+  std::string message;
+  double wall_seconds = 0.0;
+
+  // Cache key: the point (bit-exact) and the replicate seeds. Re-running or resuming a study
+  // answers a finished evaluation with the same key from the store instead of recomputing.
+  std::string Key() const;
+};
+
+// Fills objective, std_dev, std_error and status from the replicates.
+void SummarizeReplicates(EvaluationRecord& record);
+
+}  // namespace interlock
