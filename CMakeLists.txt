@@ -45,7 +45,7 @@ endif()
 
 add_subdirectory(engine)
 # Component folders each own their CMakeLists.txt (one target per folder).
-foreach(component study/config study/store optimizers)
+foreach(component study/config study/store optimizers reports)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()

@@ -5,13 +5,19 @@ add_library(interlock_study
   scenes/pour_periodic.cc
   scenes/settle_demo.cc
   metrics/solid_fraction.cc
+  virtual_tests/virtual_test.cc
+  virtual_tests/analytic_test.cc
+  runner/progress.cc
+  runner/study_runner.cc
 )
 target_include_directories(interlock_study PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(interlock_study PUBLIC interlock_engine fmt::fmt)
+target_link_libraries(interlock_study PUBLIC interlock_engine interlock_config interlock_store
+                      interlock_optimizers fmt::fmt)
 
 add_executable(interlock
   cli/main.cc
   cli/bench_command.cc
   cli/demo_command.cc
+  cli/study_commands.cc
 )
-target_link_libraries(interlock PRIVATE interlock_study CLI11::CLI11 fmt::fmt)
+target_link_libraries(interlock PRIVATE interlock_study interlock_reports CLI11::CLI11 fmt::fmt)

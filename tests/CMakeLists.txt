@@ -33,7 +33,7 @@ add_test(NAME engine_long_tests COMMAND engine_long_tests)
 set_tests_properties(engine_long_tests PROPERTIES LABELS long TIMEOUT 3600)
 
 # Component test folders own their CMakeLists.txt.
-foreach(component study optimizers)
+foreach(component study optimizers runner)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()

@@ -12,7 +12,15 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "reports/tables.h"
 #include "study/cli/commands.h"
+#include "study/config/config_file.h"
+#include "study/config/study_parser.h"
+#include "study/runner/study_runner.h"
 #include "study/scenes/pour_periodic.h"
 
 namespace interlock::cli {
@@ -116,6 +124,47 @@ void RunBench(const BenchArgs& a) {
              poly.coordination);
 }
 
+// `interlock bench study`: a whole study of an analytic objective through the pipeline
+// (config parsing, NLopt or the design of experiments, the HDF5 store, the report tables), to
+// measure the framework's own cost per evaluation.
+void RunStudyBench(int evaluations, const std::string& kind) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / fmt::format("interlock-bench-study-{}", ::getpid());
+  std::filesystem::remove_all(dir);
+  const std::string text =
+      kind == "sweep"
+          ? fmt::format(R"({{"name": "bench-sweep", "kind": "sweep",
+               "test": {{"name": "analytic", "parameters": {{"function": "rosenbrock"}}}},
+               "design": {{"variables": [{{"name": "x0", "lower": -2, "upper": 2}},
+                                        {{"name": "x1", "lower": -1, "upper": 3}}]}},
+               "sweep": {{"method": "latin_hypercube", "points": {}, "seed": 1}}}})",
+                        evaluations)
+          : fmt::format(R"({{"name": "bench-optimize", "kind": "optimize",
+               "test": {{"name": "analytic", "parameters": {{"function": "rosenbrock"}}}},
+               "design": {{"variables": [{{"name": "x0", "lower": -2, "upper": 2, "initial": -1.2}},
+                                        {{"name": "x1", "lower": -1, "upper": 3, "initial": 1}}]}},
+               "search": {{"algorithm": "LN_SBPLX", "maxeval": {}, "xtol_rel": 0, "ftol_rel": 0}},
+               "objective": {{"metric": "value"}}}})",
+                        evaluations);
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<ConfigIssue> issues;
+  const StudySpec spec = ParseStudy(ParseConfigText(text), issues);
+  if (!issues.empty()) throw ConfigError("bench", issues);
+  RunnerOptions options;
+  options.out_dir = dir.string();
+  options.quiet = true;
+  const StudyOutcome outcome = RunStudy(spec, text, options);
+  const auto store = ResultStore::OpenReadOnly(outcome.store_path);
+  WriteReportTables(*store, (dir / "report").string());
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::filesystem::remove_all(dir);
+  fmt::print("{} study, {} evaluations: {:.3f} s through configs, search, store and report; "
+             "framework {:.1f} us per evaluation\n",
+             kind, outcome.evaluations, seconds,
+             1e6 * outcome.framework_seconds / std::max<std::int64_t>(1, outcome.evaluations));
+}
+
 }  // namespace
 
 void AddBenchCommand(CLI::App& app) {
@@ -143,6 +192,18 @@ void AddBenchCommand(CLI::App& app) {
   pour->add_flag("--no-sort", args->no_sort, "Do not reorder spheres spatially");
   pour->add_option("--seed", args->seed, "Seed of the polydisperse bed's small spheres")->capture_default_str();
   pour->callback([args] { RunBench(*args); });
+
+  auto study_evaluations = std::make_shared<int>(1000);
+  auto study_kind = std::make_shared<std::string>("optimize");
+  CLI::App* study = bench->add_subcommand(
+      "study", "A study of an analytic objective through the whole pipeline: framework cost");
+  study->add_option("--evaluations", *study_evaluations, "Evaluations")
+      ->check(CLI::Range(1, 10000000))
+      ->capture_default_str();
+  study->add_option("--kind", *study_kind, "optimize (NLopt SBPLX) or sweep (Latin hypercube)")
+      ->check(CLI::IsMember({"optimize", "sweep"}))
+      ->capture_default_str();
+  study->callback([study_evaluations, study_kind] { RunStudyBench(*study_evaluations, *study_kind); });
 }
 
 }  // namespace interlock::cli

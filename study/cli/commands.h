@@ -18,5 +18,6 @@ struct ExitCode {
 
 void AddBenchCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
+void AddStudyCommands(CLI::App& app);  // run, check, report
 
 }  // namespace interlock::cli

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   interlock::cli::AddBenchCommand(app);
   interlock::cli::AddDemoCommand(app);
+  interlock::cli::AddStudyCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

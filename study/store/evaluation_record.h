@@ -39,7 +39,7 @@ struct EvaluationRecord {
   std::vector<double> point;         // design variables in the order of the study's design
   std::vector<std::string> labels;   // categorical choices as text, "" for numeric variables
   std::vector<ReplicateResult> replicates;
-  double objective = 0.0;            // mean over the replicates that succeeded
+  double objective = 0.0;            // mean over the replicates that succeeded (NaN if none)
   double std_dev = 0.0;              // sample standard deviation (0 for one replicate)
   double std_error = 0.0;            // std_dev / sqrt(n)
   EvaluationStatus status = EvaluationStatus::kOk;  // kFailed when no replicate succeeded

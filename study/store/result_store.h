@@ -3,11 +3,13 @@
 // Files in the study directory DIR (layout in detail: docs/results-layout.md):
 //   DIR/results.journal  append-only log, the source of truth: one checksummed record per
 //                        finished evaluation (and per session start, best point, finish),
-//                        each written with one pwrite() and fdatasync()ed before Append returns
+//                        each written with one pwrite() before Append returns, and synced to
+//                        disk (fdatasync) as StoreOptions says
 //   DIR/results.h5       the readable store, rebuilt from memory into results.h5.tmp and renamed
 //                        over results.h5 at checkpoints (at most about once a second, and so
-//                        that rewriting costs at most ~10% of the run; always at Open and
-//                        Finish), so it is always a complete file, at most one checkpoint behind
+//                        that rewriting costs at most ~10% of the run; always at Finish, and
+//                        at Open when the journal is ahead of it), so it is always a complete
+//                        file, at most one checkpoint behind the journal
 //
 // results.h5:
 //   /                    attributes: format = "interlock-results", format_version (1),
@@ -23,15 +25,18 @@
 //                        replicate r a group replicate_R (attributes seed, value, status,
 //                        message, wall_seconds; group metrics with one attribute per metric;
 //                        group series with one (n, 2) dataset [x, y] per time series, attributes
-//                        name, x_label, y_label, deflate-compressed from 1,024 rows)
+//                        name, x_label, y_label, deflate-compressed from 1,024 rows; either group
+//                        absent when empty)
 //   /table               one column per summary field over all evaluations (index, phase,
 //                        objective, std_dev, std_error, status, wall_seconds)
 //   /best                attributes and point/labels datasets of the best evaluation (absent
 //                        while there is none)
+//   bytes 0-511          an HDF5 user block (skipped by HDF5 tools) sealing the file's length
+//                        and CRC-32, checked before HDF5 parses the file (store_seal.h)
 //
-// Crash safety: Append() makes the evaluation durable (journal record written and synced)
-// before it returns. A study killed at any moment (kill -9) leaves the journal with whole
-// records plus at most one torn last record, which the next open ignores and cuts off, and a
+// Crash safety: Append() makes the evaluation durable (journal record written; synced, see
+// StoreOptions) before it returns. A study killed at any moment (kill -9) leaves the journal with
+// whole records plus at most one torn last record, which the next open ignores and cuts off, and a
 // results.h5 that is the previous or the next complete checkpoint (rename is atomic); opening
 // with kResume rebuilds results.h5 from the journal. Nothing finished is lost or duplicated.
 //
@@ -71,17 +76,23 @@ struct Provenance {
 };
 
 enum class OpenMode {
-  kCreate,  // new study: refuse if DIR already holds a store (StoreError says to use --resume or --force)
-  kResume,  // continue: the stored config must be the same study (config_sha256), else StoreError;
-            // a DIR without a store starts the study afresh
-  kForce,   // replace whatever is there
+  // New study: refuse if DIR already holds a store (StoreError says to use --resume or --force).
+  kCreate,
+  // Continue: the stored config must be the same study (config_sha256), else StoreError; a DIR
+  // without a store starts the study afresh.
+  kResume,
+  // Replace whatever is there.
+  kForce,
 };
 
 struct StoreOptions {
-  // fdatasync() each journal record and fsync() each results.h5 before renaming it, so that a
-  // power loss loses nothing either (about 0.2 ms per evaluation on an SSD). A process crash
-  // or kill -9 loses nothing even without it.
+  // fdatasync() journal records and fsync() each results.h5 before renaming it, so that a
+  // power loss loses nothing either. A process crash or kill -9 loses nothing even without it.
   bool sync = true;
+  // A sync costs 0.2-4 ms: each record is synced unless that would take more than this
+  // fraction of the time; then (fast analytic objectives) syncs are spaced out, and a power
+  // loss may lose the last few tens of milliseconds of evaluations (never a kill -9).
+  double sync_max_fraction = 0.1;
   // results.h5 is rewritten at most every checkpoint_interval_s seconds [s] ...
   double checkpoint_interval_s = 1.0;
   // ... and at most this fraction of the time (a store of 100,000 evaluations takes seconds to
@@ -133,8 +144,8 @@ class ResultStore {
   virtual std::vector<Provenance> sessions() const = 0;
   virtual std::int64_t best_index() const = 0;  // -1 if none
   virtual bool finished() const = 0;
-  virtual std::string path() const = 0;          // DIR/results.h5
-  virtual std::string journal_path() const = 0;  // DIR/results.journal
+  virtual std::string path() const = 0;                   // DIR/results.h5
+  virtual std::string journal_path() const = 0;           // DIR/results.journal
   virtual std::string last_checkpoint_error() const = 0;  // "" if the last checkpoint worked
 };
 

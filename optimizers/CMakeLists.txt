@@ -1,0 +1,24 @@
+# optimizers/: design spaces, designs of experiments, replicate statistics and the NLopt
+# adapter. Sees only a callable objective and a design space: no engine/ or study/ here.
+# Debian installs two NLopt CMake packages under the same name: nlopt (the C library) and
+# nlopt_cxx (libnlopt-cxx-dev: the same built with NLopt's C++ algorithms, which GN_AGS needs).
+# The hint prefers the second; nlopt.hpp works over either.
+if(NOT TARGET NLopt::nlopt_cxx AND NOT TARGET NLopt::nlopt)
+  find_package(NLopt CONFIG REQUIRED
+               HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
+endif()
+if(TARGET NLopt::nlopt_cxx)
+  set(INTERLOCK_NLOPT_TARGET NLopt::nlopt_cxx)
+else()
+  set(INTERLOCK_NLOPT_TARGET NLopt::nlopt)
+endif()
+
+add_library(interlock_optimizers STATIC
+  design_space.cc
+  doe.cc
+  nlopt_search.cc
+)
+target_include_directories(interlock_optimizers PUBLIC ${PROJECT_SOURCE_DIR})
+# fmt is public: replicate_stats.h formats its messages inline. NLopt stays private: no
+# public header includes nlopt.hpp.
+target_link_libraries(interlock_optimizers PUBLIC fmt::fmt PRIVATE ${INTERLOCK_NLOPT_TARGET})

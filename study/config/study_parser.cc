@@ -1,0 +1,390 @@
+#include "study/config/study_parser.h"
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+
+#include "study/config/closest_name.h"
+#include "study/config/config_file.h"
+#include "study/config/json_text.h"
+#include "study/config/nlopt_algorithms.h"
+#include "study/config/study_schema_text.h"
+
+namespace interlock {
+namespace {
+
+using nlohmann::json;
+
+// Shortest round-trip spelling of a number, as in the schema's messages.
+std::string Num(double value) { return json(value).dump(); }
+
+bool IsWhole(double value) { return std::isfinite(value) && std::floor(value) == value; }
+
+// Reads the members of one schema-valid object, recording range problems the schema leaves
+// open (a count beyond int, a seed beyond 64 bits).
+class Reader {
+ public:
+  Reader(const json& object, std::string pointer, std::vector<ConfigIssue>& issues)
+      : object_(object), pointer_(std::move(pointer)), issues_(issues) {}
+
+  bool Has(const char* key) const { return object_.contains(key); }
+  std::string At(const char* key) const { return ChildPointer(pointer_, key); }
+
+  std::string String(const char* key, std::string fallback = "") const {
+    return Has(key) ? object_.at(key).get<std::string>() : fallback;
+  }
+  double Double(const char* key, double fallback) const {
+    return Has(key) ? object_.at(key).get<double>() : fallback;
+  }
+  std::optional<double> OptionalDouble(const char* key) const {
+    if (!Has(key)) return std::nullopt;
+    return object_.at(key).get<double>();
+  }
+  bool Bool(const char* key, bool fallback) const {
+    return Has(key) ? object_.at(key).get<bool>() : fallback;
+  }
+  int Int(const char* key, int fallback) const {
+    if (!Has(key)) return fallback;
+    const double value = object_.at(key).get<double>();
+    if (value > std::numeric_limits<int>::max() || value < std::numeric_limits<int>::min()) {
+      issues_.push_back({At(key), CompactJson(object_.at(key)),
+                         "must be <= " + std::to_string(std::numeric_limits<int>::max())});
+      return fallback;
+    }
+    return static_cast<int>(value);
+  }
+  std::uint64_t Seed(const char* key, std::uint64_t fallback) const {
+    if (!Has(key)) return fallback;
+    const json& value = object_.at(key);
+    if (value.is_number_unsigned()) return value.get<std::uint64_t>();
+    if (value.is_number_integer()) return static_cast<std::uint64_t>(value.get<std::int64_t>());
+    // 2^64 as a double; integral floats below it convert exactly.
+    if (value.get<double>() >= 18446744073709551616.0) {
+      issues_.push_back({At(key), CompactJson(value), "must be < 2^64"});
+      return fallback;
+    }
+    return static_cast<std::uint64_t>(value.get<double>());
+  }
+  const json& Get(const char* key) const { return object_.at(key); }
+
+ private:
+  const json& object_;
+  std::string pointer_;
+  std::vector<ConfigIssue>& issues_;
+};
+
+StudyKind KindFrom(const std::string& text) {
+  if (text == "sweep") return StudyKind::kSweep;
+  if (text == "optimize") return StudyKind::kOptimize;
+  if (text == "calibrate") return StudyKind::kCalibrate;
+  return StudyKind::kSingle;
+}
+
+VariableKind VariableKindFrom(const std::string& text) {
+  if (text == "integer") return VariableKind::kInteger;
+  if (text == "categorical") return VariableKind::kCategorical;
+  return VariableKind::kContinuous;
+}
+
+// Which optional sections each kind reads; any other present section is an error.
+const std::map<StudyKind, std::set<std::string>> kSectionsUsed = {
+    {StudyKind::kSingle, {}},
+    {StudyKind::kSweep, {"design", "sweep", "objective"}},
+    {StudyKind::kOptimize, {"design", "search", "objective"}},
+    {StudyKind::kCalibrate, {"design", "search", "calibrate"}},
+};
+
+void CheckSections(const json& document, StudyKind kind, std::vector<ConfigIssue>& issues) {
+  for (const char* section : {"design", "sweep", "search", "objective", "calibrate"}) {
+    if (!document.contains(section) || kSectionsUsed.at(kind).count(section) > 0) continue;
+    std::vector<std::string> users;
+    for (const auto& [other, sections] : kSectionsUsed) {
+      if (sections.count(section) > 0) users.push_back(std::string("'") + ToString(other) + "'");
+    }
+    std::string rule = std::string("not used by a '") + ToString(kind) + "' study";
+    if (kind == StudyKind::kCalibrate && std::string(section) == "objective") {
+      rule += " (its objective is the misfit to calibrate/target)";
+    } else {
+      std::string list;
+      for (std::size_t i = 0; i < users.size(); ++i) list += (i ? ", " : "") + users[i];
+      rule += " (only by " + list + "); remove it or change kind";
+    }
+    issues.push_back({ChildPointer("", section), CompactJson(document.at(section)), rule});
+  }
+}
+
+VariableSpec ParseVariable(const json& object, const std::string& pointer,
+                           std::vector<ConfigIssue>& issues) {
+  Reader r(object, pointer, issues);
+  VariableSpec variable;
+  variable.name = r.String("name");
+  variable.kind = VariableKindFrom(r.String("kind", "continuous"));
+  variable.path = r.String("path", "/test/parameters/" + EscapePointerToken(variable.name));
+  if (!variable.path.starts_with("/test/parameters/")) {
+    issues.push_back({r.At("path"), CompactJson(variable.path),
+                      "must lie under /test/parameters/ (design variables set test parameters)"});
+  }
+
+  if (variable.kind == VariableKind::kCategorical) {
+    for (const char* key : {"lower", "upper", "initial"}) {
+      if (r.Has(key)) {
+        issues.push_back({r.At(key), CompactJson(r.Get(key)),
+                          "not allowed for a categorical variable (its values are the choices)"});
+      }
+    }
+    const json& choices = r.Get("choices");
+    for (std::size_t i = 0; i < choices.size(); ++i) {
+      for (std::size_t j = 0; j < i; ++j) {
+        if (choices[j] == choices[i]) {
+          issues.push_back({ChildPointer(r.At("choices"), i), CompactJson(choices[i]),
+                            "duplicate choice (same as choices/" + std::to_string(j) + ")"});
+          break;
+        }
+      }
+      variable.choices.push_back(choices[i]);
+    }
+    return variable;
+  }
+
+  if (r.Has("choices")) {
+    issues.push_back({r.At("choices"), CompactJson(r.Get("choices")),
+                      "only for categorical variables (this one is " +
+                          std::string(ToString(variable.kind)) + ")"});
+  }
+  variable.lower = r.Double("lower", 0.0);
+  variable.upper = r.Double("upper", 0.0);
+  variable.initial = r.OptionalDouble("initial");
+  if (variable.kind == VariableKind::kInteger) {
+    for (const char* key : {"lower", "upper", "initial"}) {
+      if (r.Has(key) && !IsWhole(r.Get(key).get<double>())) {
+        issues.push_back(
+            {r.At(key), CompactJson(r.Get(key)), "must be an integer for an integer variable"});
+      }
+    }
+  }
+  if (!(variable.lower < variable.upper)) {
+    issues.push_back({r.At("upper"), Num(variable.upper),
+                      "must be greater than lower (" + Num(variable.lower) + ")"});
+  } else if (variable.initial &&
+             (*variable.initial < variable.lower || *variable.initial > variable.upper)) {
+    issues.push_back({r.At("initial"), Num(*variable.initial),
+                      "must be within [lower, upper] = [" + Num(variable.lower) + ", " +
+                          Num(variable.upper) + "]"});
+  }
+  return variable;
+}
+
+DesignSpec ParseDesign(const json& object, std::vector<ConfigIssue>& issues) {
+  DesignSpec design;
+  const json& variables = object.at("variables");
+  std::map<std::string, std::size_t> names;
+  std::map<std::string, std::size_t> paths;
+  for (std::size_t i = 0; i < variables.size(); ++i) {
+    const std::string pointer = ChildPointer("/design/variables", i);
+    design.variables.push_back(ParseVariable(variables[i], pointer, issues));
+    const VariableSpec& variable = design.variables.back();
+    if (const auto [it, fresh] = names.emplace(variable.name, i); !fresh) {
+      issues.push_back({pointer + "/name", CompactJson(variable.name),
+                        "duplicate variable name (also /design/variables/" +
+                            std::to_string(it->second) + "/name)"});
+    } else if (const auto [other, fresh_path] = paths.emplace(variable.path, i); !fresh_path) {
+      issues.push_back(
+          {pointer + (variables[i].contains("path") ? "/path" : "/name"),
+           CompactJson(variable.path),
+           "sets the same parameter as /design/variables/" + std::to_string(other->second)});
+    }
+  }
+  return design;
+}
+
+SweepSpec ParseSweep(const json& object, std::vector<ConfigIssue>& issues) {
+  Reader r(object, "/sweep", issues);
+  SweepSpec sweep;
+  sweep.method = r.String("method") == "grid" ? SweepMethod::kGrid : SweepMethod::kLatinHypercube;
+  sweep.points = r.Int("points", sweep.points);
+  sweep.levels = r.Int("levels", sweep.levels);
+  sweep.seed = r.Seed("seed", sweep.seed);
+  const bool grid = sweep.method == SweepMethod::kGrid;
+  for (const char* key : {"points", "seed"}) {
+    if (grid && r.Has(key)) {
+      issues.push_back({r.At(key), CompactJson(r.Get(key)),
+                        "only used by method \"latin_hypercube\" (a grid takes levels)"});
+    }
+  }
+  if (!grid && r.Has("levels")) {
+    issues.push_back({r.At("levels"), CompactJson(r.Get("levels")),
+                      "only used by method \"grid\" (a Latin hypercube takes points)"});
+  }
+  return sweep;
+}
+
+// Algorithms that read nlopt_set_population.
+bool UsesPopulation(const std::string& algorithm) {
+  return algorithm == "GN_CRS2_LM" || algorithm == "GN_ISRES" || algorithm == "GN_ESCH" ||
+         algorithm == "G_MLSL" || algorithm == "G_MLSL_LDS";
+}
+
+std::string AlgorithmRule(const std::string& name) {
+  if (IsGradientNloptAlgorithm(name)) {
+    return "is gradient-based, and a DEM objective has no gradient: use a derivative-free "
+           "algorithm (LN_*, GN_*)";
+  }
+  std::string rule = "unknown NLopt algorithm (known:";
+  const std::vector<std::string> names = NloptAlgorithmNames();
+  for (const std::string& known : names) rule += " " + known;
+  rule += ")";
+  const std::string closest = ClosestName(name, names);
+  if (!closest.empty()) rule += "; did you mean \"" + closest + "\"?";
+  return rule;
+}
+
+SearchSpec ParseSearch(const json& object, const DesignSpec& design,
+                       std::vector<ConfigIssue>& issues) {
+  Reader r(object, "/search", issues);
+  SearchSpec search;
+  search.algorithm = r.String("algorithm");
+  search.local_algorithm = r.String("local_algorithm");
+  search.maxeval = r.Int("maxeval", search.maxeval);
+  search.maxtime_s = r.Double("maxtime_s", search.maxtime_s);
+  search.xtol_rel = r.Double("xtol_rel", search.xtol_rel);
+  search.ftol_rel = r.Double("ftol_rel", search.ftol_rel);
+  search.initial_step = r.OptionalDouble("initial_step");
+  search.population = r.Int("population", search.population);
+  search.seed = r.Seed("seed", search.seed);
+  if (r.Has("initial_design")) {
+    Reader d(r.Get("initial_design"), r.At("initial_design"), issues);
+    search.initial_design.points = d.Int("points", 0);
+  }
+
+  const NloptAlgorithmInfo* info = FindNloptAlgorithm(search.algorithm);
+  if (info == nullptr) {
+    issues.push_back(
+        {r.At("algorithm"), CompactJson(search.algorithm), AlgorithmRule(search.algorithm)});
+  } else if (info->needs_local && search.local_algorithm.empty()) {
+    issues.push_back(
+        {r.At("local_algorithm"), "", "required by " + search.algorithm + " (e.g. \"LN_BOBYQA\")"});
+  } else if (!info->needs_local && r.Has("local_algorithm")) {
+    issues.push_back({r.At("local_algorithm"), CompactJson(search.local_algorithm),
+                      "not used by " + search.algorithm +
+                          " (only G_MLSL, G_MLSL_LDS, AUGLAG and AUGLAG_EQ take one)"});
+  }
+  if (info != nullptr && info->needs_local && !search.local_algorithm.empty()) {
+    const NloptAlgorithmInfo* local = FindNloptAlgorithm(search.local_algorithm);
+    if (local == nullptr) {
+      issues.push_back({r.At("local_algorithm"), CompactJson(search.local_algorithm),
+                        AlgorithmRule(search.local_algorithm)});
+    } else if (local->global || local->needs_local) {
+      issues.push_back({r.At("local_algorithm"), CompactJson(search.local_algorithm),
+                        "must be a local algorithm (LN_*), e.g. \"LN_BOBYQA\""});
+    }
+  }
+
+  if (r.Has("constraints")) {
+    const json& constraints = r.Get("constraints");
+    if (info != nullptr && !info->inequality_constraints && !constraints.empty()) {
+      issues.push_back({r.At("constraints"), CompactJson(constraints),
+                        search.algorithm + " does not support inequality constraints; use "
+                                           "LN_COBYLA, GN_ISRES, GN_AGS or AUGLAG"});
+    }
+    for (std::size_t i = 0; i < constraints.size(); ++i) {
+      Reader c(constraints[i], ChildPointer(r.At("constraints"), i), issues);
+      ConstraintSpec constraint{c.String("metric"), c.OptionalDouble("lower"),
+                                c.OptionalDouble("upper")};
+      if (constraint.lower && constraint.upper && !(*constraint.lower < *constraint.upper)) {
+        issues.push_back({c.At("upper"), Num(*constraint.upper),
+                          "must be greater than lower (" + Num(*constraint.lower) + ")"});
+      }
+      search.constraints.push_back(std::move(constraint));
+    }
+  }
+  if (search.population > 0 && !UsesPopulation(search.algorithm) && info != nullptr) {
+    issues.push_back({r.At("population"), std::to_string(search.population),
+                      "not used by " + search.algorithm +
+                          " (only GN_CRS2_LM, GN_ISRES, GN_ESCH, G_MLSL and G_MLSL_LDS)"});
+  }
+  if (search.initial_step && *search.initial_step > 1.0) {
+    issues.push_back({r.At("initial_step"), Num(*search.initial_step),
+                      "must be <= 1 (a fraction of each variable's range)"});
+  }
+  for (std::size_t i = 0; i < design.variables.size(); ++i) {
+    if (design.variables[i].kind != VariableKind::kContinuous) {
+      issues.push_back({ChildPointer("/design/variables", i) + "/kind",
+                        CompactJson(ToString(design.variables[i].kind)),
+                        "only continuous variables can be searched with NLopt; integer and "
+                        "categorical variables are for sweeps"});
+    }
+  }
+  return search;
+}
+
+}  // namespace
+
+std::string_view StudySchemaText() { return generated::kStudySchemaJson; }
+
+const SchemaValidator& StudySchemaValidator() {
+  // Built on first use and never changed: the schema is part of the program.
+  static const SchemaValidator validator(json::parse(StudySchemaText()));
+  return validator;
+}
+
+StudySpec ParseStudy(const json& document, std::vector<ConfigIssue>& issues) {
+  StudySpec spec;
+  std::vector<ConfigIssue> schema_issues = StudySchemaValidator().Validate(document);
+  if (!schema_issues.empty()) {
+    issues.insert(issues.end(), schema_issues.begin(), schema_issues.end());
+    return spec;
+  }
+
+  Reader r(document, "", issues);
+  spec.name = r.String("name");
+  spec.description = r.String("description");
+  spec.kind = KindFrom(r.String("kind"));
+  spec.test.name = document.at("test").at("name").get<std::string>();
+  if (document.at("test").contains("parameters")) {
+    spec.test.parameters = document.at("test").at("parameters");
+  }
+  spec.threads = r.Int("threads", 0);
+  CheckSections(document, spec.kind, issues);
+
+  if (document.contains("design")) spec.design = ParseDesign(document.at("design"), issues);
+  if (spec.kind == StudyKind::kSweep) spec.sweep = ParseSweep(document.at("sweep"), issues);
+  if (spec.kind == StudyKind::kOptimize || spec.kind == StudyKind::kCalibrate) {
+    spec.search = ParseSearch(document.at("search"), spec.design, issues);
+  }
+  if (document.contains("objective") && spec.kind != StudyKind::kCalibrate) {
+    Reader o(document.at("objective"), "/objective", issues);
+    spec.objective = ObjectiveSpec{o.String("metric"), o.String("sense", "minimize") == "maximize"
+                                                           ? ObjectiveSense::kMaximize
+                                                           : ObjectiveSense::kMinimize};
+  }
+  if (spec.kind == StudyKind::kCalibrate) {
+    Reader c(document.at("calibrate"), "/calibrate", issues);
+    spec.calibrate.metric = c.String("metric");
+    spec.calibrate.target = c.Double("target", 0.0);
+    spec.calibrate.tolerance_rel = c.Double("tolerance_rel", spec.calibrate.tolerance_rel);
+    if (spec.calibrate.target == 0.0) {
+      issues.push_back(
+          {"/calibrate/target", "0", "must not be 0: tolerance_rel is relative to the target"});
+    }
+  }
+  if (document.contains("replicates")) {
+    Reader rep(document.at("replicates"), "/replicates", issues);
+    spec.replicates.count = rep.Int("count", spec.replicates.count);
+    spec.replicates.base_seed = rep.Seed("base_seed", spec.replicates.base_seed);
+    spec.replicates.common_random_numbers =
+        rep.Bool("common_random_numbers", spec.replicates.common_random_numbers);
+  }
+  spec.document = document;
+  return spec;
+}
+
+StudySpec LoadStudyFile(const std::string& path) {
+  const LoadedConfig loaded = LoadConfigFile(path);
+  std::vector<ConfigIssue> issues;
+  StudySpec spec = ParseStudy(loaded.document, issues);
+  if (!issues.empty()) throw ConfigError(path, std::move(issues));
+  return spec;
+}
+
+}  // namespace interlock

@@ -1,0 +1,44 @@
+// From a study document to a StudySpec: schema validation (configs/schema/study.schema.json,
+// embedded in the binary at build time), then the semantic rules a schema cannot state, all
+// issues collected with their JSON pointers.
+//
+// Semantic rules (each issue located at the value to change):
+//  - sections a kind does not use are errors, not silently ignored ("search" in a sweep);
+//  - variables: lower < upper, lower <= initial <= upper, integer bounds are integers,
+//    categorical variables have choices and no bounds, names and paths unique, paths under
+//    /test/parameters/;
+//  - sweep: "points" only for latin_hypercube, "levels" only for grid;
+//  - search: a known derivative-free NLopt algorithm; local_algorithm exactly when the
+//    algorithm takes one (G_MLSL, G_MLSL_LDS, AUGLAG, AUGLAG_EQ) and then a local one;
+//    constraints only with algorithms that support them; population only where used;
+//    only continuous variables (integer and categorical ones are for sweeps);
+//  - calibrate: a relative tolerance needs a non-zero target.
+// The semantic pass runs only on a schema-valid document (it relies on the shapes the schema
+// guarantees), so a document with schema issues reports those first.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "study/config/config_error.h"
+#include "study/config/schema_validator.h"
+#include "study/config/study_spec.h"
+
+namespace interlock {
+
+// The study schema's text as built into the binary.
+std::string_view StudySchemaText();
+
+// The validator for it, built once (immutable afterwards).
+const SchemaValidator& StudySchemaValidator();
+
+// Appends every issue found to `issues`; the returned spec is meaningful only when none was
+// added.
+StudySpec ParseStudy(const nlohmann::json& document, std::vector<ConfigIssue>& issues);
+
+// LoadConfigFile + ParseStudy; throws ConfigError (file named) when there is any issue.
+StudySpec LoadStudyFile(const std::string& path);
+
+}  // namespace interlock

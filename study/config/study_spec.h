@@ -1,0 +1,118 @@
+// Typed study specs: what a study document says, as plain structs (SI units, defaults as
+// documented beside each field). ParseStudy (study_parser.h) fills them from a validated
+// document; nothing downstream sees JSON strings except the test's own parameters, which the
+// virtual test validates itself.
+//
+// Field names match the JSON keys one to one (configs/schema/study.schema.json).
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace interlock {
+
+enum class StudyKind { kSingle, kSweep, kOptimize, kCalibrate };
+enum class VariableKind { kContinuous, kInteger, kCategorical };
+enum class SweepMethod { kGrid, kLatinHypercube };
+enum class ObjectiveSense { kMinimize, kMaximize };
+
+// The virtual test a study runs.
+struct TestSpec {
+  std::string name;                                      // "analytic", "rib_tensile", ...
+  nlohmann::json parameters = nlohmann::json::object();  // test-specific, checked by the test
+};
+
+// One design variable. Continuous and integer variables have bounds; categorical ones choices.
+struct VariableSpec {
+  std::string name;
+  VariableKind kind = VariableKind::kContinuous;
+  double lower = 0.0;                   // inclusive, in the unit of the parameter it sets
+  double upper = 0.0;                   // inclusive, > lower
+  std::optional<double> initial;        // search start; absent: the middle of the range
+  std::vector<nlohmann::json> choices;  // categorical: the values (strings, numbers, booleans)
+  std::string path;                     // JSON pointer set in the document; default
+                                        // "/test/parameters/<name>"
+};
+
+struct DesignSpec {
+  std::vector<VariableSpec> variables;
+};
+
+struct SweepSpec {
+  SweepMethod method = SweepMethod::kGrid;
+  int points = 20;         // latin_hypercube: number of points
+  int levels = 5;          // grid: levels per continuous/integer variable (categorical: all)
+  std::uint64_t seed = 1;  // latin_hypercube sampling seed
+};
+
+// An inequality on a metric: lower <= metric <= upper (either side optional).
+struct ConstraintSpec {
+  std::string metric;
+  std::optional<double> lower;
+  std::optional<double> upper;
+};
+
+// A Latin hypercube evaluated before the search, whose best point starts it.
+struct InitialDesignSpec {
+  int points = 0;  // 0: none
+};
+
+// NLopt search options; zeros mean "not set" exactly as NLopt treats them.
+struct SearchSpec {
+  std::string algorithm;               // NLopt name, e.g. "LN_COBYLA"
+  std::string local_algorithm;         // for G_MLSL, G_MLSL_LDS, AUGLAG(_EQ); else ""
+  int maxeval = 100;                   // >= 1 evaluations (each one a full set of replicates)
+  double maxtime_s = 0.0;              // wall-clock limit [s]; 0: none
+  double xtol_rel = 1e-4;              // relative tolerance on the design point; 0: off
+  double ftol_rel = 0.0;               // relative tolerance on the objective; 0: off
+  std::optional<double> initial_step;  // fraction of each variable's range; absent: NLopt's
+  int population = 0;                  // stochastic global algorithms; 0: NLopt's default
+  std::uint64_t seed = 1;              // nlopt_srand
+  InitialDesignSpec initial_design;
+  std::vector<ConstraintSpec> constraints;
+};
+
+struct ObjectiveSpec {
+  std::string metric;
+  ObjectiveSense sense = ObjectiveSense::kMinimize;
+};
+
+// Calibration: find the design whose metric matches target within tolerance_rel.
+struct CalibrateSpec {
+  std::string metric;
+  double target = 0.0;          // in the metric's unit
+  double tolerance_rel = 0.01;  // |metric - target| <= tolerance_rel * |target| counts as met
+};
+
+// Replicates of each evaluation with different seeds (noise of the packing).
+struct ReplicateSpec {
+  int count = 1;                      // >= 1
+  std::uint64_t base_seed = 1;        // replicate r uses base_seed + r
+  bool common_random_numbers = true;  // the same seeds at every design point
+};
+
+struct StudySpec {
+  std::string name;
+  std::string description;
+  StudyKind kind = StudyKind::kSingle;
+  TestSpec test;
+  DesignSpec design;                       // empty for "single"
+  SweepSpec sweep;                         // used by "sweep"
+  SearchSpec search;                       // used by "optimize" and "calibrate"
+  std::optional<ObjectiveSpec> objective;  // required by "optimize"; optional for "sweep"
+  CalibrateSpec calibrate;                 // used by "calibrate"
+  ReplicateSpec replicates;
+  int threads = 0;          // 0: all cores
+  nlohmann::json document;  // the validated document, where design values are set by path
+};
+
+// JSON spellings of the enums ("single", "latin_hypercube", ...).
+const char* ToString(StudyKind kind);
+const char* ToString(VariableKind kind);
+const char* ToString(SweepMethod method);
+const char* ToString(ObjectiveSense sense);
+
+}  // namespace interlock

@@ -1,0 +1,420 @@
+#include "study/runner/study_runner.h"
+
+#include <fmt/format.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <functional>
+#include <limits>
+#include <unordered_map>
+
+#include "optimizers/doe.h"
+#include "optimizers/nlopt_search.h"
+#include "study/runner/progress.h"
+#include "study/version.h"
+#include "study/virtual_tests/virtual_test.h"
+
+namespace interlock {
+namespace {
+
+namespace opt = interlock::optimizers;
+
+// A failed evaluation (no replicate succeeded) is given this value, so that a search moves
+// away from it without NLopt seeing NaN or infinity.
+constexpr double kFailedPenalty = 1e100;
+
+std::string NowIso8601() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string HostName() {
+  char buf[256] = {0};
+  if (gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
+  return buf;
+}
+
+std::string VariablePath(const VariableSpec& v) {
+  return v.path.empty() ? "/test/parameters/" + v.name : v.path;
+}
+
+opt::DesignSpace ToDesignSpace(const StudySpec& spec) {
+  opt::DesignSpace space;
+  for (const VariableSpec& v : spec.design.variables) {
+    opt::DesignVariable d;
+    d.name = v.name;
+    d.kind = v.kind == VariableKind::kContinuous ? opt::VariableKind::kContinuous
+             : v.kind == VariableKind::kInteger  ? opt::VariableKind::kInteger
+                                                 : opt::VariableKind::kCategorical;
+    d.lower = v.lower;
+    d.upper = v.upper;
+    d.initial = v.initial;
+    for (const nlohmann::json& c : v.choices) d.choices.push_back(c.is_string() ? c.get<std::string>() : c.dump());
+    space.variables.push_back(d);
+  }
+  return space;
+}
+
+// SplitMix64: mixes a point's bits into a seed when common random numbers are off.
+std::uint64_t Mix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// Runs evaluations and remembers the best one. All evaluation of a study goes through here.
+class Evaluator {
+ public:
+  Evaluator(const StudySpec& spec, const VirtualTest& test, ResultStore& store,
+            std::string metric, bool maximize, Progress& progress)
+      : spec_(spec), test_(test), store_(store), metric_(std::move(metric)),
+        maximize_(maximize), progress_(progress) {}
+
+  const EvaluationRecord& Evaluate(const std::vector<double>& point, const std::string& phase) {
+    EvaluationRecord record;
+    record.phase = phase;
+    record.point = point;
+    for (std::size_t i = 0; i < spec_.design.variables.size(); ++i) {
+      const VariableSpec& v = spec_.design.variables[i];
+      if (v.kind == VariableKind::kCategorical) {
+        const auto& c = v.choices.at(static_cast<std::size_t>(std::llround(point[i])));
+        record.labels.push_back(c.is_string() ? c.get<std::string>() : c.dump());
+      } else {
+        record.labels.push_back("");
+      }
+    }
+    std::uint64_t point_hash = 0;
+    for (double x : point) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &x, sizeof(bits));
+      point_hash = Mix(point_hash ^ bits);
+    }
+    for (int r = 0; r < spec_.replicates.count; ++r) {
+      ReplicateResult rep;
+      rep.seed = spec_.replicates.base_seed + static_cast<std::uint64_t>(r);
+      if (!spec_.replicates.common_random_numbers) rep.seed = Mix(rep.seed ^ point_hash);
+      record.replicates.push_back(rep);
+    }
+    ++used_;
+    if (const EvaluationRecord* stored = store_.Find(record.Key())) {
+      ++reused_;
+      Consider(*stored);
+      progress_.Update(used_, BestText());
+      return *stored;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const nlohmann::json parameters = ParametersAt(spec_, point);
+    for (ReplicateResult& rep : record.replicates) {
+      const auto t0 = std::chrono::steady_clock::now();
+      TestOutcome outcome = test_.Run(parameters, rep.seed);
+      rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      test_seconds_ += rep.wall_seconds;
+      rep.status = outcome.status;
+      rep.message = outcome.message;
+      rep.metrics = std::move(outcome.metrics);
+      rep.series = std::move(outcome.series);
+      const auto it = rep.metrics.find(metric_);
+      if (rep.status == EvaluationStatus::kOk && it == rep.metrics.end()) {
+        rep.status = EvaluationStatus::kFailed;
+        rep.message = "the test did not report metric '" + metric_ + "'";
+      }
+      if (rep.status == EvaluationStatus::kOk) rep.value = it->second;
+    }
+    SummarizeReplicates(record);
+    record.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ++computed_;
+    const EvaluationRecord& stored = store_.Append(std::move(record));
+    Consider(stored);
+    progress_.Update(used_, BestText());
+    return stored;
+  }
+
+  // The value a minimizer sees: the objective, negated for maximization, a penalty on failure.
+  double MinimizedValue(const EvaluationRecord& r) const {
+    if (r.status != EvaluationStatus::kOk) return kFailedPenalty;
+    return maximize_ ? -r.objective : r.objective;
+  }
+
+  // The mean of a metric over the succeeded replicates (NaN if none reported it).
+  static double MetricMean(const EvaluationRecord& r, const std::string& metric) {
+    double sum = 0.0;
+    int n = 0;
+    for (const ReplicateResult& rep : r.replicates) {
+      if (rep.status != EvaluationStatus::kOk) continue;
+      const auto it = rep.metrics.find(metric);
+      if (it == rep.metrics.end()) continue;
+      sum += it->second;
+      ++n;
+    }
+    return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+  }
+
+  // Used by the calibrate kind: the best is the one closest to the target.
+  void set_score(std::function<double(const EvaluationRecord&)> score) { score_ = std::move(score); }
+  void set_feasible(std::function<bool(const EvaluationRecord&)> feasible) {
+    feasible_ = std::move(feasible);
+  }
+
+  std::int64_t best_index() const { return best_index_; }
+  // The best evaluation so far, or nullptr. (An index, not a pointer: the store's records may
+  // move as it grows.)
+  const EvaluationRecord* best() const {
+    return best_index_ < 0 ? nullptr : &store_.evaluations().at(static_cast<std::size_t>(best_index_));
+  }
+  std::int64_t used() const { return used_; }
+  std::int64_t computed() const { return computed_; }
+  std::int64_t reused() const { return reused_; }
+  double test_seconds() const { return test_seconds_; }
+  std::string BestText() const {
+    const EvaluationRecord* b = best();
+    if (!b) return "";
+    return fmt::format("{:.6g} (evaluation {})", b->objective, b->index);
+  }
+
+ private:
+  void Consider(const EvaluationRecord& r) {
+    if (r.status != EvaluationStatus::kOk) return;
+    if (feasible_ && !feasible_(r)) return;
+    const double s = score_ ? score_(r) : MinimizedValue(r);
+    if (best_index_ < 0 || s < best_score_) {
+      best_score_ = s;
+      best_index_ = r.index;
+      store_.SetBest(r.index);
+    }
+  }
+
+  const StudySpec& spec_;
+  const VirtualTest& test_;
+  ResultStore& store_;
+  std::string metric_;
+  bool maximize_;
+  Progress& progress_;
+  std::function<double(const EvaluationRecord&)> score_;
+  std::function<bool(const EvaluationRecord&)> feasible_;
+  double best_score_ = 0.0;
+  std::int64_t best_index_ = -1;
+  std::int64_t used_ = 0, computed_ = 0, reused_ = 0;
+  double test_seconds_ = 0.0;
+};
+
+std::vector<double> StartPoint(const StudySpec& spec) {
+  std::vector<double> x;
+  for (const VariableSpec& v : spec.design.variables) {
+    x.push_back(v.initial ? *v.initial
+                          : (v.kind == VariableKind::kCategorical ? 0.0 : 0.5 * (v.lower + v.upper)));
+  }
+  return x;
+}
+
+opt::SearchOptions ToSearchOptions(const SearchSpec& s) {
+  opt::SearchOptions o;
+  o.algorithm = s.algorithm;
+  o.local_algorithm = s.local_algorithm;
+  o.maxeval = s.maxeval;
+  o.maxtime_s = s.maxtime_s;
+  o.xtol_rel = s.xtol_rel;
+  o.ftol_rel = s.ftol_rel;
+  if (s.initial_step) o.initial_step = *s.initial_step;
+  o.population = s.population;
+  o.seed = s.seed;
+  return o;
+}
+
+}  // namespace
+
+nlohmann::json ParametersAt(const StudySpec& spec, const std::vector<double>& point) {
+  nlohmann::json document = spec.document;
+  for (std::size_t i = 0; i < spec.design.variables.size() && i < point.size(); ++i) {
+    const VariableSpec& v = spec.design.variables[i];
+    const nlohmann::json::json_pointer where(VariablePath(v));
+    switch (v.kind) {
+      case VariableKind::kContinuous: document[where] = point[i]; break;
+      case VariableKind::kInteger: document[where] = std::llround(point[i]); break;
+      case VariableKind::kCategorical:
+        document[where] = v.choices.at(static_cast<std::size_t>(std::llround(point[i])));
+        break;
+    }
+  }
+  return document.at("test").value("parameters", nlohmann::json::object());
+}
+
+StudyOutcome RunStudy(const StudySpec& spec, const std::string& config_text,
+                      const RunnerOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  // --- everything that can be checked before a run ---
+  std::unique_ptr<VirtualTest> test = MakeVirtualTest(spec.test.name);
+  if (!test) {
+    std::string known;
+    for (const std::string& n : KnownVirtualTests()) known += (known.empty() ? "" : ", ") + n;
+    throw ConfigError("", {{"/test/name", "\"" + spec.test.name + "\"",
+                            "this virtual test is not available yet (available: " + known + ")"}});
+  }
+  std::vector<ConfigIssue> issues;
+  for (std::size_t i = 0; i < spec.design.variables.size(); ++i) {
+    const std::string path = VariablePath(spec.design.variables[i]);
+    if (path.rfind("/test/parameters/", 0) != 0) {
+      issues.push_back({"/design/variables/" + std::to_string(i) + "/path", "\"" + path + "\"",
+                        "must point inside /test/parameters"});
+    }
+  }
+  if (!issues.empty()) throw ConfigError("", issues);
+  const nlohmann::json initial_parameters = ParametersAt(spec, StartPoint(spec));
+  issues = test->Check(initial_parameters, "/test/parameters");
+  const bool calibrate = spec.kind == StudyKind::kCalibrate;
+  const std::string metric = calibrate ? spec.calibrate.metric
+                             : spec.objective ? spec.objective->metric
+                                              : test->Metrics().front();
+  auto known_metric = [&](const std::string& m) {
+    for (const std::string& k : test->Metrics()) {
+      if (k == m) return true;
+    }
+    return false;
+  };
+  const std::string metric_pointer = calibrate ? "/calibrate/metric" : "/objective/metric";
+  if (!known_metric(metric)) {
+    std::string list;
+    for (const std::string& k : test->Metrics()) list += (list.empty() ? "" : ", ") + k;
+    issues.push_back({metric_pointer, "\"" + metric + "\"",
+                      "the test '" + spec.test.name + "' reports no such metric (it reports: " +
+                          list + ")"});
+  }
+  for (std::size_t c = 0; c < spec.search.constraints.size(); ++c) {
+    if (!known_metric(spec.search.constraints[c].metric)) {
+      issues.push_back({"/search/constraints/" + std::to_string(c) + "/metric",
+                        "\"" + spec.search.constraints[c].metric + "\"",
+                        "the test reports no such metric"});
+    }
+  }
+  if (!issues.empty()) throw ConfigError("", issues);
+
+  // --- the store ---
+  Provenance provenance;
+  provenance.program_version = kVersion;
+  provenance.git_revision = kGitRevision;
+#ifdef NDEBUG
+  provenance.build_type = "Release";
+#else
+  provenance.build_type = "Debug";
+#endif
+  provenance.threads = spec.threads > 0 ? spec.threads : omp_get_max_threads();
+  provenance.host = HostName();
+  provenance.started = NowIso8601();
+  for (int r = 0; r < spec.replicates.count; ++r) {
+    provenance.seeds.push_back(spec.replicates.base_seed + static_cast<std::uint64_t>(r));
+  }
+  std::unique_ptr<ResultStore> store =
+      ResultStore::Open(options.out_dir, config_text, spec.name, provenance, options.mode);
+
+  const bool maximize = !calibrate && spec.objective &&
+                        spec.objective->sense == ObjectiveSense::kMaximize;
+  std::int64_t planned = 1;
+  opt::DesignSpace space = ToDesignSpace(spec);
+  opt::DesignPoints sweep_points;
+  if (spec.kind == StudyKind::kSweep) {
+    if (spec.sweep.method == SweepMethod::kGrid) {
+      sweep_points = opt::FullFactorial(space, spec.sweep.levels);
+    } else {
+      opt::LatinHypercubeOptions lhs;
+      lhs.points = spec.sweep.points;
+      lhs.seed = spec.sweep.seed;
+      sweep_points = opt::LatinHypercube(space, lhs);
+    }
+    planned = static_cast<std::int64_t>(sweep_points.size());
+  } else if (spec.kind == StudyKind::kOptimize || calibrate) {
+    planned = spec.search.initial_design.points + spec.search.maxeval;
+  }
+  Progress progress(spec.name, planned, options.quiet, options.progress);
+  Evaluator evaluator(spec, *test, *store, metric, maximize, progress);
+
+  // Constraints: c(x) = metric - upper <= 0 and lower - metric <= 0, from the same evaluation.
+  std::vector<opt::Constraint> constraints;
+  for (const ConstraintSpec& c : spec.search.constraints) {
+    if (c.upper) {
+      constraints.push_back([&evaluator, c](const std::vector<double>& x) {
+        return Evaluator::MetricMean(evaluator.Evaluate(x, "search"), c.metric) - *c.upper;
+      });
+    }
+    if (c.lower) {
+      constraints.push_back([&evaluator, c](const std::vector<double>& x) {
+        return *c.lower - Evaluator::MetricMean(evaluator.Evaluate(x, "search"), c.metric);
+      });
+    }
+  }
+  evaluator.set_feasible([&spec](const EvaluationRecord& r) {
+    for (const ConstraintSpec& c : spec.search.constraints) {
+      const double m = Evaluator::MetricMean(r, c.metric);
+      if (!std::isfinite(m)) return false;
+      if (c.upper && m > *c.upper + 1e-12 * std::abs(*c.upper)) return false;
+      if (c.lower && m < *c.lower - 1e-12 * std::abs(*c.lower)) return false;
+    }
+    return true;
+  });
+
+  StudyOutcome outcome;
+  switch (spec.kind) {
+    case StudyKind::kSingle:
+      evaluator.Evaluate(StartPoint(spec), "single");
+      break;
+    case StudyKind::kSweep:
+      for (const std::vector<double>& x : sweep_points) evaluator.Evaluate(x, "sweep");
+      break;
+    case StudyKind::kOptimize:
+    case StudyKind::kCalibrate: {
+      const double target = spec.calibrate.target;
+      if (calibrate) {
+        // Relative distance to the target; the search stops once within tolerance.
+        evaluator.set_score([target, metric](const EvaluationRecord& r) {
+          return std::abs(Evaluator::MetricMean(r, metric) - target) / std::abs(target);
+        });
+      }
+      std::vector<double> x0 = StartPoint(spec);
+      if (spec.search.initial_design.points > 0) {
+        opt::LatinHypercubeOptions lhs;
+        lhs.points = spec.search.initial_design.points;
+        lhs.seed = spec.search.seed;
+        for (const std::vector<double>& x : opt::LatinHypercube(space, lhs)) {
+          evaluator.Evaluate(x, "design");
+        }
+        if (evaluator.best()) x0 = evaluator.best()->point;
+      }
+      const opt::NloptSearch search(ToSearchOptions(spec.search));
+      const double tolerance = spec.calibrate.tolerance_rel;
+      opt::Objective objective = [&](const std::vector<double>& x) {
+        const EvaluationRecord& r = evaluator.Evaluate(x, "search");
+        if (!calibrate) return evaluator.MinimizedValue(r);
+        if (r.status != EvaluationStatus::kOk) return kFailedPenalty;
+        const double rel = std::abs(Evaluator::MetricMean(r, metric) - target) / std::abs(target);
+        if (rel <= tolerance) throw opt::StopSearch("calibration target met");
+        return rel * rel;
+      };
+      const opt::SearchSummary summary = search.Minimize(objective, space, x0, constraints);
+      outcome.termination = summary.message;
+      break;
+    }
+  }
+  if (const EvaluationRecord* best = evaluator.best()) {
+    outcome.best_index = best->index;
+    outcome.best_value = calibrate ? Evaluator::MetricMean(*best, metric) : best->objective;
+    outcome.best_point = best->point;
+  }
+  store->Finish(NowIso8601());
+  progress.Finish(evaluator.used(), evaluator.BestText());
+  outcome.evaluations = evaluator.used();
+  outcome.computed = evaluator.computed();
+  outcome.reused = evaluator.reused();
+  outcome.store_path = store->path();
+  outcome.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  outcome.framework_seconds = outcome.wall_seconds - evaluator.test_seconds();
+  return outcome;
+}
+
+}  // namespace interlock

@@ -1,0 +1,54 @@
+// RunStudy: executes a parsed study — single, sweep, optimize or calibrate — through its
+// virtual test, with replicates, the evaluation cache and the HDF5 result store.
+//
+// Restart by replay (DESIGN.md, optimizers/): the search is deterministic given its seeds, so a
+// resumed study runs it again from the start and every evaluation already in the store is
+// answered from it (EvaluationRecord::Key: the point's bits and the replicate seeds) instead
+// of being recomputed. A study killed at any moment and resumed thus finishes with the same
+// results as an uninterrupted run.
+//
+// One evaluation = one design point run once per replicate seed. Replicate r uses
+// base_seed + r at every point when common_random_numbers is on (differences between designs
+// are then not blurred by packing noise), or a seed mixed with the point otherwise.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "study/config/study_spec.h"
+#include "study/store/result_store.h"
+
+namespace interlock {
+
+struct RunnerOptions {
+  std::string out_dir = "results";     // DIR: results.h5, results.journal, report/
+  OpenMode mode = OpenMode::kCreate;   // kResume (--resume), kForce (--force)
+  bool quiet = false;                  // no progress line
+  std::FILE* progress = stderr;
+};
+
+struct StudyOutcome {
+  std::int64_t evaluations = 0;  // evaluations the study used (computed + from the store)
+  std::int64_t computed = 0;     // run in this session
+  std::int64_t reused = 0;       // answered from the store
+  std::int64_t best_index = -1;  // store index of the best evaluation
+  double best_value = 0.0;       // its objective (calibrate: the metric's value)
+  std::vector<double> best_point;
+  std::string termination;       // how the search ended ("" for single and sweep)
+  std::string store_path;
+  double wall_seconds = 0.0;
+  double framework_seconds = 0.0;  // wall time outside the virtual tests (overhead)
+};
+
+// Throws ConfigError for problems found before any evaluation (unknown test, parameters the
+// test rejects, an objective metric the test does not report), StoreError for store problems.
+StudyOutcome RunStudy(const StudySpec& spec, const std::string& config_text,
+                      const RunnerOptions& options);
+
+// The design point written into a copy of the study document (each variable at its path) and
+// the test's parameters taken from it: what one evaluation runs.
+nlohmann::json ParametersAt(const StudySpec& spec, const std::vector<double>& point);
+
+}  // namespace interlock

@@ -1,0 +1,9 @@
+# The study runner end to end: configs, search, store, reports, the CLI and resume after kill -9.
+add_executable(runner_tests
+  study_runner_test.cc
+  cli_resume_test.cc
+)
+target_link_libraries(runner_tests PRIVATE interlock_study interlock_reports GTest::gtest_main)
+target_compile_definitions(runner_tests PRIVATE INTERLOCK_CLI="$<TARGET_FILE:interlock>")
+add_dependencies(runner_tests interlock)
+gtest_discover_tests(runner_tests DISCOVERY_TIMEOUT 60)

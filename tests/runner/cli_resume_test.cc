@@ -1,0 +1,163 @@
+// The `interlock` executable as a user runs it: exit statuses and messages for bad input, and a
+// study killed with SIGKILL mid-run then resumed gives exactly the uninterrupted results.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "study/store/result_store.h"
+
+namespace interlock {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string output;  // stdout and stderr together
+};
+
+Result RunCli(const std::string& args) {
+  const std::string command = std::string(INTERLOCK_CLI) + " " + args + " 2>&1";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("interlock-cli-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+fs::path WriteFile(const fs::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(Cli, MalformedJsonIsExitTwoWithLineAndColumn) {
+  const fs::path dir = TempDir("malformed");
+  const fs::path config = WriteFile(dir / "bad.json", "{\n  \"name\": \"x\",\n  \"kind\": ]\n}\n");
+  const Result r = RunCli("check " + config.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("line 3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("column"), std::string::npos) << r.output;
+}
+
+TEST(Cli, AllSchemaErrorsAreReportedAtOnceWithPointers) {
+  const fs::path dir = TempDir("schema");
+  const fs::path config = WriteFile(dir / "bad.json", R"({
+    "name": "typos", "kind": "optimize",
+    "test": {"name": "analytic", "parameters": {"function": "sphere"}},
+    "design": {"variables": [{"name": "x0", "lower": 1.0, "upper": 0.5, "intial": 0.7}]},
+    "search": {"algorithm": "LN_COBYLA", "maxeval": 0},
+    "objective": {"metric": "value"}
+  })");
+  const Result r = RunCli("run " + config.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("/design/variables/0/intial"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("/search/maxeval"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "results.h5"));
+}
+
+TEST(Cli, UnavailableTestIsExitTwo) {
+  const fs::path dir = TempDir("unavailable");
+  const fs::path config = WriteFile(dir / "plate.json", R"({
+    "name": "plate", "kind": "single",
+    "test": {"name": "cyclic_plate", "parameters": {}}
+  })");
+  const Result r = RunCli("run " + config.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("/test/name"), std::string::npos) << r.output;
+}
+
+const char* kSlowSweep = R"({
+  "name": "slow-sweep", "kind": "sweep",
+  "test": {"name": "analytic", "parameters": {"function": "rosenbrock", "delay_s": 0.02,
+                                              "noise_std": 0.1}},
+  "design": {"variables": [{"name": "x0", "lower": -2.0, "upper": 2.0},
+                           {"name": "x1", "lower": -1.0, "upper": 3.0}]},
+  "sweep": {"method": "latin_hypercube", "points": 40, "seed": 3},
+  "replicates": {"count": 2, "base_seed": 11}
+})";
+
+// index, phase, point and objective of every evaluation (not the wall times).
+std::string Essentials(const fs::path& dir) {
+  const auto store = ResultStore::OpenReadOnly((dir / "results.h5").string());
+  std::ostringstream out;
+  out.precision(17);
+  for (const auto& e : store->evaluations()) {
+    out << e.index << ' ' << e.phase;
+    for (double x : e.point) out << ' ' << x;
+    out << ' ' << e.objective << ' ' << e.std_dev << '\n';
+  }
+  return out.str();
+}
+
+TEST(Cli, StudyKilledWithSigkillResumesToTheUninterruptedResult) {
+  const fs::path dir = TempDir("resume");
+  const fs::path config = WriteFile(dir / "sweep.json", kSlowSweep);
+  const Result whole = RunCli("run " + config.string() + " --quiet --out " + (dir / "whole").string());
+  ASSERT_EQ(whole.status, 0) << whole.output;
+  const std::string expected = Essentials(dir / "whole");
+  ASSERT_EQ(std::count(expected.begin(), expected.end(), '\n'), 40);
+
+  for (const double delay_s : {0.3, 0.8, 1.3}) {
+    const fs::path out = dir / ("killed-" + std::to_string(static_cast<int>(delay_s * 100)));
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      const std::string out_s = out.string(), config_s = config.string();
+      execl(INTERLOCK_CLI, INTERLOCK_CLI, "run", config_s.c_str(), "--quiet", "--out",
+            out_s.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
+    kill(child, SIGKILL);
+    int status = 0;
+    waitpid(child, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "the study finished before it could be killed";
+    const Result resumed =
+        RunCli("run " + config.string() + " --quiet --resume --out " + out.string());
+    ASSERT_EQ(resumed.status, 0) << resumed.output;
+    EXPECT_EQ(Essentials(out), expected) << "after a kill at " << delay_s << " s";
+  }
+}
+
+TEST(Cli, ExistingStudyNeedsResumeOrForce) {
+  const fs::path dir = TempDir("exists");
+  const fs::path config = WriteFile(dir / "s.json", R"({
+    "name": "tiny", "kind": "single",
+    "test": {"name": "analytic", "parameters": {"function": "sphere", "x": [1.0, 2.0]}}
+  })");
+  const std::string out = " --quiet --out " + (dir / "out").string();
+  ASSERT_EQ(RunCli("run " + config.string() + out).status, 0);
+  const Result again = RunCli("run " + config.string() + out);
+  EXPECT_EQ(again.status, 2) << again.output;
+  EXPECT_NE(again.output.find("--resume"), std::string::npos) << again.output;
+  EXPECT_EQ(RunCli("run " + config.string() + out + " --force").status, 0);
+  const Result report = RunCli("report " + (dir / "out" / "results.h5").string());
+  EXPECT_EQ(report.status, 0) << report.output;
+  EXPECT_TRUE(fs::exists(dir / "out" / "report" / "evaluations.csv"));
+  const Result foreign = RunCli("report " + config.string());
+  EXPECT_EQ(foreign.status, 2) << foreign.output;
+}
+
+}  // namespace
+}  // namespace interlock

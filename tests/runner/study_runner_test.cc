@@ -1,0 +1,166 @@
+// RunStudy end to end on the analytic virtual test: every study kind through the real NLopt,
+// the real HDF5 store and the report tables.
+#include "study/runner/study_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "reports/tables.h"
+#include "study/config/config_file.h"
+#include "study/config/study_parser.h"
+
+namespace interlock {
+namespace {
+
+std::string TempDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("interlock-runner-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+
+StudySpec Parse(const std::string& text) {
+  std::vector<ConfigIssue> issues;
+  StudySpec spec = ParseStudy(ParseConfigText(text), issues);
+  EXPECT_TRUE(issues.empty()) << (issues.empty() ? "" : issues.front().ToString());
+  return spec;
+}
+
+StudyOutcome RunText(const std::string& text, const std::string& dir, OpenMode mode = OpenMode::kCreate) {
+  RunnerOptions o;
+  o.out_dir = dir;
+  o.mode = mode;
+  o.quiet = true;
+  return RunStudy(Parse(text), text, o);
+}
+
+const char* kSphereOptimize = R"({
+  "name": "sphere-cobyla", "kind": "optimize",
+  "test": {"name": "analytic", "parameters": {"function": "sphere"}},
+  "design": {"variables": [
+    {"name": "x0", "lower": -2.0, "upper": 3.0, "initial": 2.0},
+    {"name": "x1", "lower": -2.0, "upper": 3.0, "initial": -1.5}]},
+  "search": {"algorithm": "LN_COBYLA", "maxeval": 200, "xtol_rel": 1e-8, "initial_step": 0.2},
+  "objective": {"metric": "value", "sense": "minimize"}
+})";
+
+TEST(StudyRunner, OptimizeFindsTheMinimumAndStoresEveryEvaluation) {
+  const std::string dir = TempDir("optimize");
+  const StudyOutcome out = RunText(kSphereOptimize, dir);
+  ASSERT_EQ(out.best_point.size(), 2u);
+  EXPECT_NEAR(out.best_point[0], 0.0, 1e-4);
+  EXPECT_NEAR(out.best_point[1], 0.0, 1e-4);
+  EXPECT_LT(out.best_value, 1e-7);
+  EXPECT_EQ(out.computed, out.evaluations);
+  const auto store = ResultStore::OpenReadOnly(out.store_path);
+  EXPECT_EQ(static_cast<std::int64_t>(store->evaluations().size()), out.computed);
+  EXPECT_EQ(store->best_index(), out.best_index);
+  EXPECT_TRUE(store->finished());
+  const auto& best = store->evaluations().at(static_cast<std::size_t>(out.best_index));
+  EXPECT_DOUBLE_EQ(best.objective, out.best_value);
+}
+
+TEST(StudyRunner, RerunWithResumeRecomputesNothing) {
+  const std::string dir = TempDir("rerun");
+  const StudyOutcome first = RunText(kSphereOptimize, dir);
+  const StudyOutcome again = RunText(kSphereOptimize, dir, OpenMode::kResume);
+  EXPECT_EQ(again.computed, 0);
+  EXPECT_EQ(again.reused, first.evaluations);
+  EXPECT_EQ(again.best_point, first.best_point);
+  EXPECT_EQ(again.best_value, first.best_value);
+}
+
+TEST(StudyRunner, ADirectoryWithAnotherStudyIsRefusedWithoutResumeOrForce) {
+  const std::string dir = TempDir("refuse");
+  RunText(kSphereOptimize, dir);
+  EXPECT_THROW(RunText(kSphereOptimize, dir), StoreError);
+  std::string other = kSphereOptimize;
+  other.replace(other.find("sphere-cobyla"), 13, "sphere-other!");
+  EXPECT_THROW(RunText(other, dir, OpenMode::kResume), StoreError);
+  EXPECT_NO_THROW(RunText(other, dir, OpenMode::kForce));
+}
+
+TEST(StudyRunner, SweepRunsEveryGridPointWithReplicatesAndCommonRandomNumbers) {
+  const std::string dir = TempDir("sweep");
+  const std::string text = R"({
+    "name": "noisy-grid", "kind": "sweep",
+    "test": {"name": "analytic", "parameters": {"function": "sphere", "noise_std": 0.5}},
+    "design": {"variables": [{"name": "x0", "lower": -1.0, "upper": 1.0}]},
+    "sweep": {"method": "grid", "levels": 5},
+    "replicates": {"count": 4, "base_seed": 7, "common_random_numbers": true}
+  })";
+  const StudyOutcome out = RunText(text, dir);
+  EXPECT_EQ(out.evaluations, 5);
+  const auto store = ResultStore::OpenReadOnly(out.store_path);
+  ASSERT_EQ(store->evaluations().size(), 5u);
+  // Common random numbers: replicate k carries the same noise at every point, so the
+  // objective minus f(x) is the same for all points.
+  const double noise0 = store->evaluations()[0].objective -
+                        std::pow(store->evaluations()[0].point[0], 2);
+  for (const auto& e : store->evaluations()) {
+    ASSERT_EQ(e.replicates.size(), 4u);
+    EXPECT_EQ(e.replicates[2].seed, 9u);
+    EXPECT_NEAR(e.objective - e.point[0] * e.point[0], noise0, 1e-12);
+    EXPECT_GT(e.std_dev, 0.0);
+    EXPECT_NEAR(e.std_error, e.std_dev / 2.0, 1e-15);
+  }
+  EXPECT_NEAR(store->evaluations()[2].point[0], 0.0, 1e-15);  // the grid's middle level
+}
+
+TEST(StudyRunner, CalibrateStopsWithinTolerance) {
+  const std::string dir = TempDir("calibrate");
+  const std::string text = R"({
+    "name": "calibrate-sphere", "kind": "calibrate",
+    "test": {"name": "analytic", "parameters": {"function": "sphere"}},
+    "design": {"variables": [{"name": "x0", "lower": 0.0, "upper": 10.0, "initial": 1.0}]},
+    "search": {"algorithm": "LN_BOBYQA", "maxeval": 30, "xtol_rel": 1e-10},
+    "calibrate": {"metric": "value", "target": 20.25, "tolerance_rel": 0.001}
+  })";
+  const StudyOutcome out = RunText(text, dir);
+  EXPECT_LE(std::abs(out.best_value - 20.25) / 20.25, 0.001);
+  EXPECT_NEAR(out.best_point[0], 4.5, 4.5 * 0.001);
+  EXPECT_LE(out.evaluations, 30);
+  const auto store = ResultStore::OpenReadOnly(out.store_path);
+  const ReportFiles report = WriteReportTables(*store, dir + "/report");
+  std::ifstream summary(dir + "/report/summary.md");
+  const std::string text_md((std::istreambuf_iterator<char>(summary)), {});
+  EXPECT_NE(text_md.find("## Calibration"), std::string::npos);
+  EXPECT_NE(text_md.find("20.25"), std::string::npos);
+}
+
+TEST(StudyRunner, ConstraintKeepsTheBestPointFeasible) {
+  const std::string dir = TempDir("constraint");
+  // Minimize the sphere function subject to x0 >= 1 (x_norm >= 1 along x0): optimum x0 = 1.
+  const std::string text = R"({
+    "name": "constrained", "kind": "optimize",
+    "test": {"name": "analytic", "parameters": {"function": "sphere", "x1": 0.0}},
+    "design": {"variables": [{"name": "x0", "lower": -3.0, "upper": 3.0, "initial": 2.5}]},
+    "search": {"algorithm": "LN_COBYLA", "maxeval": 100, "xtol_rel": 1e-8,
+               "constraints": [{"metric": "x_norm", "lower": 1.0}]},
+    "objective": {"metric": "value", "sense": "minimize"}
+  })";
+  const StudyOutcome out = RunText(text, dir);
+  EXPECT_NEAR(out.best_point[0], 1.0, 1e-4);
+  EXPECT_GE(std::abs(out.best_point[0]), 1.0 - 1e-6);
+}
+
+TEST(StudyRunner, UnknownMetricAndUnavailableTestAreConfigErrors) {
+  const std::string dir = TempDir("errors");
+  std::string text = kSphereOptimize;
+  text.replace(text.find("\"metric\": \"value\""), 17, "\"metric\": \"rut\"  ");
+  try {
+    RunText(text, dir);
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    ASSERT_FALSE(e.issues().empty());
+    EXPECT_EQ(e.issues()[0].pointer, "/objective/metric");
+    EXPECT_NE(e.issues()[0].rule.find("x_norm"), std::string::npos);  // lists what exists
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/results.h5")) << "nothing runs on bad input";
+}
+
+}  // namespace
+}  // namespace interlock
