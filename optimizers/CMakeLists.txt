@@ -3,9 +3,13 @@
 # Debian installs two NLopt CMake packages under the same name: nlopt (the C library) and
 # nlopt_cxx (libnlopt-cxx-dev: the same built with NLopt's C++ algorithms, which GN_AGS needs).
 # The hint prefers the second; nlopt.hpp works over either.
+set(INTERLOCK_NLOPT_CXX_DIR /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
 if(NOT TARGET NLopt::nlopt_cxx AND NOT TARGET NLopt::nlopt)
-  find_package(NLopt CONFIG REQUIRED
-               HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
+  # A build directory configured before may have cached the C-only package: prefer the C++ one.
+  if(EXISTS ${INTERLOCK_NLOPT_CXX_DIR}/NLoptConfig.cmake)
+    set(NLopt_DIR ${INTERLOCK_NLOPT_CXX_DIR} CACHE PATH "NLopt package (C++ build)" FORCE)
+  endif()
+  find_package(NLopt CONFIG REQUIRED HINTS ${INTERLOCK_NLOPT_CXX_DIR})
 endif()
 if(TARGET NLopt::nlopt_cxx)
   set(INTERLOCK_NLOPT_TARGET NLopt::nlopt_cxx)

@@ -63,7 +63,7 @@ class FileResultStore final : public ResultStore {
     if (journal_ && dirty_) {
       try {
         Checkpoint();
-      } catch (const StoreError&) {
+      } catch (...) {
         // The journal holds everything; the next open rebuilds results.h5 from it.
       }
     }

@@ -586,8 +586,8 @@ TEST(ResultStore, JournalTornTailIsIgnoredAndDamageIsRefused) {
   const std::uintmax_t size_three = fs::file_size(dir / "results.journal");
   const std::string journal = ReadFile(dir / "results.journal");
   // Every possible tear of the third record: two records survive, and appending continues.
-  for (std::uintmax_t cut :
-       {size_two + 1, size_two + 19, size_two + 20, (size_two + size_three) / 2, size_three - 1}) {
+  for (std::uintmax_t cut : {size_two + 1, size_two + 19, size_two + 23, size_two + 24,
+                             (size_two + size_three) / 2, size_three - 1}) {
     SCOPED_TRACE(cut);
     WriteFile(dir / "results.journal", journal.substr(0, cut));
     EXPECT_EQ(ResultStore::OpenReadOnly(dir.path())->evaluations().size(), 2u);
@@ -635,7 +635,11 @@ TEST(ResultStore, UnwritableDirectoryIsAStoreError) {
   const std::string error =
       StoreErrorOf([&] { OpenStore(dir / "plain-file/study", OpenMode::kCreate); });
   EXPECT_NE(error.find("plain-file"), std::string::npos) << error;
+}
+
+TEST(ResultStore, ReadOnlyDirectoryIsAStoreError) {
   if (geteuid() == 0) GTEST_SKIP() << "root ignores directory permissions";
+  TempDir dir;
   fs::create_directories(dir / "locked");
   chmod((dir / "locked").c_str(), 0500);
   EXPECT_NE(StoreErrorOf([&] { OpenStore(dir / "locked", OpenMode::kCreate); }), "");
