@@ -210,7 +210,7 @@ double World::SkinFor(const Domain& d) const {
     r_max = std::max(r_max, r);
     r_sum += r;
   }
-  double skin = o.skin > 0.0 ? o.skin : (b.size() ? 0.1 * r_sum / b.size() : 0.0);
+  double skin = o.skin > 0.0 ? o.skin : (b.size() ? 0.2 * r_sum / b.size() : 0.0);
   const Vec3 length = d.Lengths();
   for (int a = 0; a < 3; ++a) {
     if (!d.periodic[a] || b.size() == 0) continue;

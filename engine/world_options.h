@@ -21,8 +21,8 @@ struct WorldOptions {
   // mass, weight = true mass × gravity. It raises the critical time step by sqrt(scale).
   double mass_scale = 1.0;
   // Verlet skin [m]: pairs closer than this are kept in the neighbour list, which is rebuilt
-  // when some body has moved half of it. 0 selects 0.1 × the mean radius (dense, slow granular
-  // beds: fewer candidate pairs; a fast dilute flow rebuilds more often).
+  // when some body has moved half of it. 0 selects 0.2 × the mean radius (0.1 × makes a dense,
+  // slow bed about 2% faster, but a falling, dilute one rebuilds twice as often).
   double skin = 0.0;
   // Hierarchical cell grid for polydisperse systems (false: one grid sized by the largest
   // sphere; kept for comparisons).

@@ -196,6 +196,7 @@ void World::ContactStage(RunStatus& status) {
     Vec3 hit_d[kBlock];
     double hit_dist_sq[kBlock];
     for (std::size_t i = body_begin; i < body_end; ++i) {
+      if (start[i] == start[i + 1]) continue;  // no partner in reach (most of a dilute flow)
       const Vec3 xi = x[i];
       const double ri = radius[i];
       const Vec3 vi = v[i];

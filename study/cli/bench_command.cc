@@ -179,7 +179,7 @@ void AddBenchCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   pour->add_option("--steps", args->steps, "Timed steps")->check(CLI::PositiveNumber)->capture_default_str();
   pour->add_option("--threads", args->threads, "OpenMP threads")->check(CLI::PositiveNumber)->capture_default_str();
-  pour->add_option("--skin", args->skin, "Verlet skin in m (0: 0.1 x mean radius)")
+  pour->add_option("--skin", args->skin, "Verlet skin in m (0: 0.2 x mean radius)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   pour->add_option("--size-ratio", args->size_ratio,

@@ -333,13 +333,13 @@ TEST(ResizeDomain, ImageSceneControlFindsTheContact) {
   RecordProperty("contact_steps", std::to_string(t.contact_steps));
 }
 
-// After ResizeDomain shrinks a periodic axis, the skin chosen for the old box (here 0.5 mm) must
+// After ResizeDomain shrinks a periodic axis, the skin chosen for the old box (here 1 mm) must
 // be capped to the new room L/2 - 2 r (0.4 mm); otherwise a pair comes into contact through
 // the periodic image the list does not hold, and the contact is missed until the next rebuild.
 TEST(ResizeDomain, ShrunkBoxFindsContactsThroughTheOtherImage) {
   World world = ImageScene::Make(0.05);
   world.Prepare();
-  ASSERT_NEAR(world.skin(), 0.0005, 1e-12);
+  ASSERT_NEAR(world.skin(), 0.001, 1e-12);
   world.ResizeDomain({0.0, 0.0, 0.0}, {0.0208, 0.05, 0.05}, false);
   ASSERT_NEAR(world.skin(), 0.0004, 1e-12);
   const auto t = ImageScene::Run(world, 200);

@@ -188,7 +188,7 @@ TEST(NeighborSearch, TwoCellsPerPeriodicAxis) {
   const double r = 0.005, length = 4.5 * r;
   const Cloud c = RandomCloud(Box({length, length, length}, true, true, true), 60, r, r, 21);
   const World world = BuildWorld(c, Options(true));
-  EXPECT_NEAR(world.skin(), 0.1 * r, 1e-15);  // the default: 0.1 × the mean radius
+  EXPECT_NEAR(world.skin(), 0.2 * r, 1e-15);  // the default: 0.2 × the mean radius
   EXPECT_EQ(world.neighbor_search().total_cells(), 8u) << "expected 2 x 2 x 2 cells";
   ExpectListMatchesBruteForce(world, "2 cells per axis");
 }
