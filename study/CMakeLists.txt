@@ -9,10 +9,19 @@ add_library(interlock_study
   virtual_tests/analytic_test.cc
   runner/progress.cc
   runner/study_runner.cc
+  runner/task_runner.cc
+  runner/mpi_session.cc
 )
 target_include_directories(interlock_study PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(interlock_study PUBLIC interlock_engine interlock_config interlock_store
                       interlock_optimizers fmt::fmt)
+# MPI (OpenMPI from Debian) spreads a study's runs over ranks; without it the same program runs
+# serially. scripts/setup-deps installs it.
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  target_compile_definitions(interlock_study PRIVATE INTERLOCK_HAVE_MPI)
+  target_link_libraries(interlock_study PRIVATE MPI::MPI_CXX)
+endif()
 
 add_executable(interlock
   cli/main.cc

@@ -4,6 +4,10 @@
 
 #include <CLI/CLI.hpp>
 
+namespace interlock {
+class MpiSession;
+}
+
 namespace interlock::cli {
 
 // Exit statuses: 0 success, 1 a run failed (numerical anomaly, I/O), 2 bad input.
@@ -18,6 +22,7 @@ struct ExitCode {
 
 void AddBenchCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
-void AddStudyCommands(CLI::App& app);  // run, check, report
+// run, check, report; `run` spreads its runs over the MPI session's ranks when it has several.
+void AddStudyCommands(CLI::App& app, MpiSession* mpi);
 
 }  // namespace interlock::cli

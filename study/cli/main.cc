@@ -6,9 +6,16 @@
 
 #include "engine/error.h"
 #include "study/cli/commands.h"
+#include "study/runner/mpi_session.h"
 #include "study/version.h"
 
 int main(int argc, char** argv) {
+  // Under mpirun, ranks above 0 only run the tasks rank 0 sends (study/runner/mpi_session.h).
+  interlock::MpiSession mpi(argc, argv);
+  if (mpi.active() && mpi.rank() > 0) {
+    mpi.ServeTasks();
+    return 0;
+  }
   CLI::App app{
       "Interlock: finds the aggregate gradation a triaxial geogrid stabilizes best, with its own "
       "DEM engine, NLopt search and HDF5 results."};
@@ -17,7 +24,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   interlock::cli::AddBenchCommand(app);
   interlock::cli::AddDemoCommand(app);
-  interlock::cli::AddStudyCommands(app);
+  interlock::cli::AddStudyCommands(app, &mpi);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,7 +8,9 @@
 #include "study/cli/commands.h"
 #include "study/config/config_file.h"
 #include "study/config/study_parser.h"
+#include "study/runner/mpi_session.h"
 #include "study/runner/study_runner.h"
+#include "study/runner/task_runner.h"
 
 namespace interlock::cli {
 namespace {
@@ -36,7 +38,7 @@ StudySpec LoadOrExit(const std::string& path, std::string& text) {
   }
 }
 
-void Run(const RunArgs& a) {
+void Run(const RunArgs& a, MpiSession* mpi) {
   if (a.resume && a.force) {
     fmt::print(stderr, "error: --resume and --force exclude each other\n");
     throw ExitCode{kExitBadInput};
@@ -47,6 +49,8 @@ void Run(const RunArgs& a) {
   options.out_dir = a.out.empty() ? "results/" + spec.name : a.out;
   options.mode = a.resume ? OpenMode::kResume : (a.force ? OpenMode::kForce : OpenMode::kCreate);
   options.quiet = a.quiet;
+  std::unique_ptr<TaskRunner> mpi_runner = mpi ? mpi->MakeTaskRunner() : nullptr;
+  options.task_runner = mpi_runner.get();
   StudyOutcome outcome;
   try {
     outcome = RunStudy(spec, text, options);
@@ -105,7 +109,7 @@ void Report(const std::string& path, const std::string& out) {
 
 }  // namespace
 
-void AddStudyCommands(CLI::App& app) {
+void AddStudyCommands(CLI::App& app, MpiSession* mpi) {
   auto run_args = std::make_shared<RunArgs>();
   CLI::App* run = app.add_subcommand("run", "Run a study (JSON config) and write DIR/results.h5 and DIR/report/");
   run->add_option("CONFIG", run_args->config, "Study config (JSON)")->required();
@@ -114,7 +118,7 @@ void AddStudyCommands(CLI::App& app) {
                 "Continue the study stored in the output directory; finished evaluations are not recomputed");
   run->add_flag("--force", run_args->force, "Replace whatever the output directory holds");
   run->add_flag("--quiet", run_args->quiet, "No progress line or summary");
-  run->callback([run_args] { Run(*run_args); });
+  run->callback([run_args, mpi] { Run(*run_args, mpi); });
 
   auto check_path = std::make_shared<std::string>();
   CLI::App* check = app.add_subcommand("check", "Validate a study config without running it (all errors at once)");

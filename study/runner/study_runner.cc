@@ -10,11 +10,13 @@
 #include <ctime>
 #include <functional>
 #include <limits>
+#include <map>
 #include <unordered_map>
 
 #include "optimizers/doe.h"
 #include "optimizers/nlopt_search.h"
 #include "study/runner/progress.h"
+#include "study/runner/task_runner.h"
 #include "study/version.h"
 #include "study/virtual_tests/virtual_test.h"
 
@@ -74,12 +76,94 @@ std::uint64_t Mix(std::uint64_t x) {
 // Runs evaluations and remembers the best one. All evaluation of a study goes through here.
 class Evaluator {
  public:
-  Evaluator(const StudySpec& spec, const VirtualTest& test, ResultStore& store,
-            std::string metric, bool maximize, Progress& progress)
-      : spec_(spec), test_(test), store_(store), metric_(std::move(metric)),
+  Evaluator(const StudySpec& spec, TaskRunner& runner, ResultStore& store, std::string metric,
+            bool maximize, Progress& progress)
+      : spec_(spec), runner_(runner), store_(store), metric_(std::move(metric)),
         maximize_(maximize), progress_(progress) {}
 
+  // Evaluates several points as one batch: their replicate runs go to the task runner
+  // together (so that MPI ranks share them), and the records are stored in the order of
+  // `points`, whatever order the runs finished in. Returns store indices.
+  std::vector<std::int64_t> EvaluateBatch(const std::vector<std::vector<double>>& points,
+                                          const std::string& phase) {
+    std::vector<std::int64_t> indices(points.size(), -1);
+    std::vector<EvaluationRecord> pending;  // records still to run, in order
+    std::vector<std::size_t> pending_slot;  // their position in `points`
+    std::vector<ReplicateTask> tasks;
+    std::map<std::string, std::size_t> pending_by_key;  // a point repeated within the batch
+    std::vector<std::pair<std::size_t, std::size_t>> repeats;  // (slot, pending index)
+    for (std::size_t p = 0; p < points.size(); ++p) {
+      EvaluationRecord record = Prepare(points[p], phase);
+      ++used_;
+      if (const EvaluationRecord* stored = store_.Find(record.Key())) {
+        ++reused_;
+        indices[p] = stored->index;
+        Consider(*stored);
+        continue;
+      }
+      const std::string key = record.Key();
+      if (const auto it = pending_by_key.find(key); it != pending_by_key.end()) {
+        ++reused_;
+        repeats.emplace_back(p, it->second);
+        continue;
+      }
+      const nlohmann::json parameters = ParametersAt(spec_, points[p]);
+      for (const ReplicateResult& rep : record.replicates) {
+        tasks.push_back({spec_.test.name, parameters, rep.seed});
+      }
+      pending_by_key[key] = pending.size();
+      pending.push_back(std::move(record));
+      pending_slot.push_back(p);
+    }
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<TestOutcome> outcomes = runner_.Run(tasks);
+    const double batch_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::size_t t = 0;
+    std::vector<std::int64_t> pending_index(pending.size(), -1);
+    for (std::size_t k = 0; k < pending.size(); ++k) {
+      EvaluationRecord& record = pending[k];
+      double wall = 0.0;
+      for (ReplicateResult& rep : record.replicates) {
+        TestOutcome& outcome = outcomes.at(t++);
+        rep.wall_seconds = outcome.wall_seconds;
+        wall += outcome.wall_seconds;
+        rep.status = outcome.status;
+        rep.message = std::move(outcome.message);
+        rep.metrics = std::move(outcome.metrics);
+        rep.series = std::move(outcome.series);
+        const auto it = rep.metrics.find(metric_);
+        if (rep.status == EvaluationStatus::kOk && it == rep.metrics.end()) {
+          rep.status = EvaluationStatus::kFailed;
+          rep.message = "the test did not report metric '" + metric_ + "'";
+        }
+        if (rep.status == EvaluationStatus::kOk) rep.value = it->second;
+      }
+      test_seconds_ += runner_.workers() > 1 ? 0.0 : wall;
+      SummarizeReplicates(record);
+      record.wall_seconds = wall;
+      ++computed_;
+      const EvaluationRecord& stored = store_.Append(std::move(record));
+      pending_index[k] = stored.index;
+      indices[pending_slot[k]] = stored.index;
+      Consider(store_.evaluations().at(static_cast<std::size_t>(stored.index)));
+      progress_.Update(used_, BestText());
+    }
+    // Under MPI the runs happen elsewhere: count their batch's wall time as test time.
+    if (runner_.workers() > 1) test_seconds_ += batch_seconds;
+    for (const auto& [slot, k] : repeats) indices[slot] = pending_index[k];
+    if (pending.empty()) progress_.Update(used_, BestText());
+    return indices;
+  }
+
   const EvaluationRecord& Evaluate(const std::vector<double>& point, const std::string& phase) {
+    const std::int64_t index = EvaluateBatch({point}, phase).front();
+    return store_.evaluations().at(static_cast<std::size_t>(index));
+  }
+
+  // The record of a point before it runs: labels and replicate seeds (common random numbers:
+  // base_seed + r at every point; otherwise mixed with the point's bits).
+  EvaluationRecord Prepare(const std::vector<double>& point, const std::string& phase) const {
     EvaluationRecord record;
     record.phase = phase;
     record.point = point;
@@ -104,38 +188,7 @@ class Evaluator {
       if (!spec_.replicates.common_random_numbers) rep.seed = Mix(rep.seed ^ point_hash);
       record.replicates.push_back(rep);
     }
-    ++used_;
-    if (const EvaluationRecord* stored = store_.Find(record.Key())) {
-      ++reused_;
-      Consider(*stored);
-      progress_.Update(used_, BestText());
-      return *stored;
-    }
-    const auto start = std::chrono::steady_clock::now();
-    const nlohmann::json parameters = ParametersAt(spec_, point);
-    for (ReplicateResult& rep : record.replicates) {
-      const auto t0 = std::chrono::steady_clock::now();
-      TestOutcome outcome = test_.Run(parameters, rep.seed);
-      rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      test_seconds_ += rep.wall_seconds;
-      rep.status = outcome.status;
-      rep.message = outcome.message;
-      rep.metrics = std::move(outcome.metrics);
-      rep.series = std::move(outcome.series);
-      const auto it = rep.metrics.find(metric_);
-      if (rep.status == EvaluationStatus::kOk && it == rep.metrics.end()) {
-        rep.status = EvaluationStatus::kFailed;
-        rep.message = "the test did not report metric '" + metric_ + "'";
-      }
-      if (rep.status == EvaluationStatus::kOk) rep.value = it->second;
-    }
-    SummarizeReplicates(record);
-    record.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    ++computed_;
-    const EvaluationRecord& stored = store_.Append(std::move(record));
-    Consider(stored);
-    progress_.Update(used_, BestText());
-    return stored;
+    return record;
   }
 
   // The value a minimizer sees: the objective, negated for maximization, a penalty on failure.
@@ -193,7 +246,7 @@ class Evaluator {
   }
 
   const StudySpec& spec_;
-  const VirtualTest& test_;
+  TaskRunner& runner_;
   ResultStore& store_;
   std::string metric_;
   bool maximize_;
@@ -333,7 +386,9 @@ StudyOutcome RunStudy(const StudySpec& spec, const std::string& config_text,
     planned = spec.search.initial_design.points + spec.search.maxeval;
   }
   Progress progress(spec.name, planned, options.quiet, options.progress);
-  Evaluator evaluator(spec, *test, *store, metric, maximize, progress);
+  LocalTaskRunner local_runner;
+  TaskRunner& runner = options.task_runner ? *options.task_runner : local_runner;
+  Evaluator evaluator(spec, runner, *store, metric, maximize, progress);
 
   // Constraints: c(x) = metric - upper <= 0 and lower - metric <= 0, from the same evaluation.
   std::vector<opt::Constraint> constraints;
@@ -365,7 +420,7 @@ StudyOutcome RunStudy(const StudySpec& spec, const std::string& config_text,
       evaluator.Evaluate(StartPoint(spec), "single");
       break;
     case StudyKind::kSweep:
-      for (const std::vector<double>& x : sweep_points) evaluator.Evaluate(x, "sweep");
+      evaluator.EvaluateBatch(sweep_points, "sweep");
       break;
     case StudyKind::kOptimize:
     case StudyKind::kCalibrate: {
@@ -381,9 +436,7 @@ StudyOutcome RunStudy(const StudySpec& spec, const std::string& config_text,
         opt::LatinHypercubeOptions lhs;
         lhs.points = spec.search.initial_design.points;
         lhs.seed = spec.search.seed;
-        for (const std::vector<double>& x : opt::LatinHypercube(space, lhs)) {
-          evaluator.Evaluate(x, "design");
-        }
+        evaluator.EvaluateBatch(opt::LatinHypercube(space, lhs), "design");
         if (evaluator.best()) x0 = evaluator.best()->point;
       }
       const opt::NloptSearch search(ToSearchOptions(spec.search));

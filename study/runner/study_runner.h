@@ -22,11 +22,14 @@
 
 namespace interlock {
 
+class TaskRunner;
+
 struct RunnerOptions {
   std::string out_dir = "results";     // DIR: results.h5, results.journal, report/
   OpenMode mode = OpenMode::kCreate;   // kResume (--resume), kForce (--force)
   bool quiet = false;                  // no progress line
   std::FILE* progress = stderr;
+  TaskRunner* task_runner = nullptr;  // where runs happen; nullptr: in this process
 };
 
 struct StudyOutcome {

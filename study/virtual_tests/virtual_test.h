@@ -27,6 +27,7 @@ struct TestOutcome {
   std::string message;                    // why it failed, or notes
   std::map<std::string, double> metrics;  // every figure the test measured (SI units)
   std::vector<TimeSeries> series;
+  double wall_seconds = 0.0;  // set by whoever ran it (task_runner.h)
 };
 
 class VirtualTest {

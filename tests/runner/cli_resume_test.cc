@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cstdlib>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -137,6 +138,29 @@ TEST(Cli, StudyKilledWithSigkillResumesToTheUninterruptedResult) {
         RunCli("run " + config.string() + " --quiet --resume --out " + out.string());
     ASSERT_EQ(resumed.status, 0) << resumed.output;
     EXPECT_EQ(Essentials(out), expected) << "after a kill at " << delay_s << " s";
+  }
+}
+
+// Under mpirun the runs spread over the ranks (rank 0 keeps the store) and the results equal a
+// serial run's, bit for bit.
+TEST(Cli, MpirunGivesTheSerialResults) {
+  const std::string mpiexec = INTERLOCK_MPIEXEC;
+  ASSERT_FALSE(mpiexec.empty()) << "MPI was not found at configure time (scripts/setup-deps installs OpenMPI)";
+  const fs::path dir = TempDir("mpi");
+  std::string sweep = kSlowSweep;
+  sweep.replace(sweep.find("\"delay_s\": 0.02"), 15, "\"delay_s\": 0.0 ");
+  const fs::path config = WriteFile(dir / "sweep.json", sweep);
+  const Result serial = RunCli("run " + config.string() + " --quiet --out " + (dir / "serial").string());
+  ASSERT_EQ(serial.status, 0) << serial.output;
+  for (const int ranks : {2, 3}) {
+    const fs::path out = dir / ("np" + std::to_string(ranks));
+    const std::string command = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " +
+                                mpiexec + " --oversubscribe -np " + std::to_string(ranks) + " " +
+                                INTERLOCK_CLI + " run " + config.string() + " --quiet --out " +
+                                out.string() + " 2>&1";
+    const int status = std::system(command.c_str());
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << command;
+    EXPECT_EQ(Essentials(out), Essentials(dir / "serial")) << ranks << " ranks";
   }
 }
 

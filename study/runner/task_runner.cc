@@ -1,0 +1,68 @@
+#include "study/runner/task_runner.h"
+
+#include <chrono>
+
+namespace interlock {
+
+TestOutcome RunTask(const ReplicateTask& task) {
+  const auto start = std::chrono::steady_clock::now();
+  TestOutcome outcome;
+  const std::unique_ptr<VirtualTest> test = MakeVirtualTest(task.test);
+  if (!test) {
+    outcome.status = EvaluationStatus::kFailed;
+    outcome.message = "unknown virtual test '" + task.test + "'";
+  } else {
+    try {
+      outcome = test->Run(task.parameters, task.seed);
+    } catch (const std::exception& e) {
+      // One run's failure is recorded and the study goes on (DESIGN.md, study/).
+      outcome = TestOutcome{};
+      outcome.status = EvaluationStatus::kFailed;
+      outcome.message = std::string("the test threw: ") + e.what();
+    }
+  }
+  outcome.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return outcome;
+}
+
+std::vector<TestOutcome> LocalTaskRunner::Run(const std::vector<ReplicateTask>& tasks) {
+  std::vector<TestOutcome> out;
+  out.reserve(tasks.size());
+  for (const ReplicateTask& t : tasks) out.push_back(RunTask(t));
+  return out;
+}
+
+nlohmann::json ToJson(const ReplicateTask& task) {
+  return {{"test", task.test}, {"parameters", task.parameters}, {"seed", task.seed}};
+}
+
+ReplicateTask TaskFromJson(const nlohmann::json& j) {
+  return {j.at("test").get<std::string>(), j.at("parameters"), j.at("seed").get<std::uint64_t>()};
+}
+
+nlohmann::json ToJson(const TestOutcome& o) {
+  nlohmann::json series = nlohmann::json::array();
+  for (const TimeSeries& s : o.series) {
+    series.push_back({{"name", s.name}, {"x_label", s.x_label}, {"y_label", s.y_label},
+                      {"x", s.x}, {"y", s.y}});
+  }
+  return {{"status", static_cast<int>(o.status)}, {"message", o.message}, {"metrics", o.metrics},
+          {"series", series}, {"wall_seconds", o.wall_seconds}};
+}
+
+TestOutcome OutcomeFromJson(const nlohmann::json& j) {
+  TestOutcome o;
+  o.status = static_cast<EvaluationStatus>(j.at("status").get<int>());
+  o.message = j.at("message").get<std::string>();
+  o.metrics = j.at("metrics").get<std::map<std::string, double>>();
+  for (const auto& s : j.at("series")) {
+    o.series.push_back({s.at("name").get<std::string>(), s.at("x_label").get<std::string>(),
+                        s.at("y_label").get<std::string>(), s.at("x").get<std::vector<double>>(),
+                        s.at("y").get<std::vector<double>>()});
+  }
+  o.wall_seconds = j.at("wall_seconds").get<double>();
+  return o;
+}
+
+}  // namespace interlock

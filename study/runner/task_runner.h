@@ -1,0 +1,46 @@
+// TaskRunner: where the replicate runs of a study happen — in this process, or spread over MPI
+// ranks (mpi_session.h). The study runner hands it every run of a batch (the points of a
+// sweep or an initial design, the replicates of one search point) and gets the outcomes back
+// in the same order, so results do not depend on where, or in which order, the runs finished.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "study/virtual_tests/virtual_test.h"
+
+namespace interlock {
+
+struct ReplicateTask {
+  std::string test;            // virtual test name
+  nlohmann::json parameters;   // the test's parameters at the design point
+  std::uint64_t seed = 0;
+};
+
+class TaskRunner {
+ public:
+  virtual ~TaskRunner() = default;
+  virtual std::vector<TestOutcome> Run(const std::vector<ReplicateTask>& tasks) = 0;
+  virtual int workers() const = 0;
+};
+
+// Runs a task here, timing it (TestOutcome::wall_seconds).
+TestOutcome RunTask(const ReplicateTask& task);
+
+// Runs every task in this process, one after the other.
+class LocalTaskRunner : public TaskRunner {
+ public:
+  std::vector<TestOutcome> Run(const std::vector<ReplicateTask>& tasks) override;
+  int workers() const override { return 1; }
+};
+
+// Exact text forms (doubles round-trip), for sending tasks and outcomes between ranks.
+nlohmann::json ToJson(const ReplicateTask& task);
+ReplicateTask TaskFromJson(const nlohmann::json& j);
+nlohmann::json ToJson(const TestOutcome& outcome);
+TestOutcome OutcomeFromJson(const nlohmann::json& j);
+
+}  // namespace interlock
