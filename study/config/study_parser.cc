@@ -333,6 +333,27 @@ StudySpec ParseStudy(const json& document, std::vector<ConfigIssue>& issues) {
   std::vector<ConfigIssue> schema_issues = StudySchemaValidator().Validate(document);
   if (!schema_issues.empty()) {
     issues.insert(issues.end(), schema_issues.begin(), schema_issues.end());
+    // Still run the semantic checks of the sections in which the schema found nothing, so
+    // that every error is reported in one run, not one kind of error per run.
+    auto clean = [&](const std::string& key) {
+      if (!document.is_object() || !document.contains(key)) return false;
+      const std::string pointer = "/" + key;
+      for (const ConfigIssue& i : schema_issues) {
+        if (i.pointer == pointer || i.pointer.rfind(pointer + "/", 0) == 0) return false;
+      }
+      return true;
+    };
+    try {
+      DesignSpec design;
+      const bool design_ok = clean("design");
+      if (design_ok) design = ParseDesign(document.at("design"), issues);
+      if (clean("sweep")) ParseSweep(document.at("sweep"), issues);
+      // With a design the schema rejected, the search is checked against no variables (the
+      // checks that need them wait for the next run).
+      if (clean("search")) ParseSearch(document.at("search"), design, issues);
+    } catch (const json::exception&) {
+      // A section the schema passed but a sibling's error made unreadable: already reported.
+    }
     return spec;
   }
 

@@ -67,13 +67,17 @@ TEST(Cli, AllSchemaErrorsAreReportedAtOnceWithPointers) {
     "name": "typos", "kind": "optimize",
     "test": {"name": "analytic", "parameters": {"function": "sphere"}},
     "design": {"variables": [{"name": "x0", "lower": 1.0, "upper": 0.5, "intial": 0.7}]},
-    "search": {"algorithm": "LN_COBYLA", "maxeval": 0},
+    "search": {"algorithm": "LN_NOSUCH", "maxeval": 10},
+    "replicates": {"count": 0},
     "objective": {"metric": "value"}
   })");
   const Result r = RunCli("run " + config.string() + " --out " + (dir / "out").string());
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("/design/variables/0/intial"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("/search/maxeval"), std::string::npos) << r.output;
+  // A schema error (the typo), a schema range error and a semantic one (the algorithm name) in
+  // one run: nothing is held back for the next run.
+  EXPECT_NE(r.output.find("/replicates/count"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("/search/algorithm"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out" / "results.h5"));
 }
 
