@@ -360,6 +360,9 @@ StudyOutcome RunStudy(const StudySpec& spec, const std::string& config_text,
 #endif
   provenance.threads = spec.threads > 0 ? spec.threads : omp_get_max_threads();
   provenance.host = HostName();
+  provenance.mpi_ranks = options.task_runner && options.task_runner->workers() > 1
+                             ? options.task_runner->workers() + 1
+                             : 1;
   provenance.started = NowIso8601();
   for (int r = 0; r < spec.replicates.count; ++r) {
     provenance.seeds.push_back(spec.replicates.base_seed + static_cast<std::uint64_t>(r));
