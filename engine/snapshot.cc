@@ -173,6 +173,27 @@ void DomainFields(IO& io, DomainT& d) {
   }
 }
 
+template <typename IO, typename MaterialT>
+void MaterialFields(IO& io, MaterialT& m) {
+  io.Field(m.name);
+  io.Field(m.density);
+  io.Contact(m.contact);
+}
+
+template <typename IO, typename WallT>
+void WallFields(IO& io, WallT& s) {
+  io.Field(s.name);
+  io.Field(s.shape);
+  io.Field(s.point);
+  io.Field(s.normal);
+  io.Field(s.axis_u);
+  io.Field(s.axis_v);
+  io.Field(s.half_u);
+  io.Field(s.half_v);
+  io.Field(s.velocity);
+  io.Contact(s.contact);
+}
+
 struct SaveIO {
   Writer& w;
   template <typename T>
@@ -183,11 +204,7 @@ struct SaveIO {
   void Domain(const interlock::Domain& d) { DomainFields(*this, d); }
   void Materials(const std::vector<Material>& materials) {
     w.Put<std::uint64_t>(materials.size());
-    for (const Material& m : materials) {
-      w.Put(m.name);
-      w.Put(m.density);
-      Contact(m.contact);
-    }
+    for (const Material& m : materials) MaterialFields(*this, m);
   }
   void PairProperties(const std::unordered_map<std::uint32_t, ContactProperties>& pairs) {
     // Sorted by key so that the file does not depend on hash order.
@@ -202,18 +219,7 @@ struct SaveIO {
   }
   void Walls(const std::vector<WallSpec>& walls) {
     w.Put<std::uint64_t>(walls.size());
-    for (const WallSpec& s : walls) {
-      w.Put(s.name);
-      w.Put(s.shape);
-      w.Put(s.point);
-      w.Put(s.normal);
-      w.Put(s.axis_u);
-      w.Put(s.axis_v);
-      w.Put(s.half_u);
-      w.Put(s.half_v);
-      w.Put(s.velocity);
-      Contact(s.contact);
-    }
+    for (const WallSpec& s : walls) WallFields(*this, s);
   }
 };
 
@@ -230,11 +236,7 @@ struct LoadIO {
     r.Get(n);
     if (n > 65535) r.Fail("too many materials");
     materials.resize(n);
-    for (Material& m : materials) {
-      r.Get(m.name);
-      r.Get(m.density);
-      Contact(m.contact);
-    }
+    for (Material& m : materials) MaterialFields(*this, m);
   }
   void PairProperties(std::unordered_map<std::uint32_t, ContactProperties>& pairs) {
     std::uint64_t n = 0;
@@ -253,18 +255,7 @@ struct LoadIO {
     r.Get(n);
     if (n > 65535) r.Fail("too many walls");
     walls.resize(n);
-    for (WallSpec& s : walls) {
-      r.Get(s.name);
-      r.Get(s.shape);
-      r.Get(s.point);
-      r.Get(s.normal);
-      r.Get(s.axis_u);
-      r.Get(s.axis_v);
-      r.Get(s.half_u);
-      r.Get(s.half_v);
-      r.Get(s.velocity);
-      Contact(s.contact);
-    }
+    for (WallSpec& s : walls) WallFields(*this, s);
   }
 };
 
