@@ -11,6 +11,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <set>
 #include <unordered_map>
 
 #include "optimizers/doe.h"
@@ -94,16 +95,18 @@ class Evaluator {
     std::vector<std::pair<std::size_t, std::size_t>> repeats;  // (slot, pending index)
     for (std::size_t p = 0; p < points.size(); ++p) {
       EvaluationRecord record = Prepare(points[p], phase);
-      ++used_;
-      if (const EvaluationRecord* stored = store_.Find(record.Key())) {
-        ++reused_;
+      const std::string key = record.Key();
+      // Counted once per distinct point: a search revisiting a point, or a constraint read at
+      // the point its objective just ran, is not another evaluation.
+      const bool first_sight = seen_.insert(key).second;
+      if (first_sight) ++used_;
+      if (const EvaluationRecord* stored = store_.Find(key)) {
+        if (first_sight) ++reused_;
         indices[p] = stored->index;
         Consider(*stored);
         continue;
       }
-      const std::string key = record.Key();
       if (const auto it = pending_by_key.find(key); it != pending_by_key.end()) {
-        ++reused_;
         repeats.emplace_back(p, it->second);
         continue;
       }
@@ -255,7 +258,8 @@ class Evaluator {
   std::function<bool(const EvaluationRecord&)> feasible_;
   double best_score_ = 0.0;
   std::int64_t best_index_ = -1;
-  std::int64_t used_ = 0, computed_ = 0, reused_ = 0;
+  std::int64_t used_ = 0, computed_ = 0, reused_ = 0;  // used_ = computed_ + reused_
+  std::set<std::string> seen_;  // keys of the points used in this session
   double test_seconds_ = 0.0;
 };
 

@@ -145,6 +145,11 @@ TEST(StudyRunner, ConstraintKeepsTheBestPointFeasible) {
   const StudyOutcome out = RunText(text, dir);
   EXPECT_NEAR(out.best_point[0], 1.0, 1e-4);
   EXPECT_GE(std::abs(out.best_point[0]), 1.0 - 1e-6);
+  // Reading the constraint at a point its objective just ran is no extra evaluation.
+  EXPECT_EQ(out.evaluations, out.computed + out.reused);
+  EXPECT_EQ(out.reused, 0);
+  const auto store = ResultStore::OpenReadOnly(out.store_path);
+  EXPECT_EQ(static_cast<std::int64_t>(store->evaluations().size()), out.evaluations);
 }
 
 TEST(StudyRunner, UnknownMetricAndUnavailableTestAreConfigErrors) {
