@@ -31,6 +31,7 @@ void Bodies::Permute(const std::vector<std::uint32_t>& order) {
   PermuteArray(inv_mass, order, dtmp);
   PermuteArray(inv_inertia, order, dtmp);
   PermuteArray(mass, order, dtmp);
+  PermuteArray(inertia_scale, order, dtmp);
   PermuteArray(material, order);
   PermuteArray(id, order);
   PermuteArray(groups, order);
@@ -54,6 +55,7 @@ void Bodies::Reserve(std::size_t n) {
   applied_force.reserve(n);
   kinematic.reserve(n);
   clump.reserve(n);
+  inertia_scale.reserve(n);
 }
 
 }  // namespace interlock

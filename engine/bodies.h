@@ -37,6 +37,11 @@ struct Bodies {
   // pebble's inv_mass is its clump's (contact dashpots use it); its `mass` is that of the
   // whole sphere at the clump's density, used only for the time step.
   std::vector<std::uint32_t> clump;
+  // Inertial mass multiplier of this body alone [-] (1 = none), on top of the run-wide
+  // WorldOptions::mass_scale: its inertia becomes scale × its true mass and moment of inertia,
+  // its weight stays true. For selective mass scaling of a stiff, light subsystem (a bonded
+  // geogrid among much heavier aggregate), which otherwise sets the whole run's time step.
+  std::vector<double> inertia_scale;
 
   std::size_t size() const { return position.size(); }
 

@@ -16,7 +16,7 @@ namespace interlock {
 namespace {
 
 constexpr char kMagic[8] = {'I', 'L', 'S', 'N', 'A', 'P', '\0', '\0'};
-constexpr std::uint32_t kVersion = 4;  // 3: parallel bonds; 4: clumps
+constexpr std::uint32_t kVersion = 5;  // 3: parallel bonds; 4: clumps; 5: inertia_scale
 
 class Writer {
  public:
@@ -131,6 +131,7 @@ void Fields(IO& io, ModelT& model, StateT& state) {
   io.Field(b.applied_force);
   io.Field(b.kinematic);
   io.Field(b.clump);
+  io.Field(b.inertia_scale);
   auto& c = state.clumps;
   io.Field(c.position);
   io.Field(c.velocity);
@@ -353,7 +354,8 @@ void CheckConsistent(const Model& model, const State& state, Reader& r) {
                          b.inv_mass.size() == n && b.inv_inertia.size() == n &&
                          b.mass.size() == n && b.material.size() == n && b.id.size() == n &&
                          b.groups.size() == n && b.applied_force.size() == n &&
-                         b.kinematic.size() == n && b.clump.size() == n;
+                         b.kinematic.size() == n && b.clump.size() == n &&
+                         b.inertia_scale.size() == n;
   if (!bodies_ok) r.Fail("body arrays of different lengths");
   for (std::uint16_t m : b.material) {
     if (m >= model.materials.size()) r.Fail("a body refers to an unknown material");

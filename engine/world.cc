@@ -86,7 +86,10 @@ BodyId World::AddSphere(const SphereSpec& sphere) {
   b.applied_force.push_back({});
   b.kinematic.push_back(sphere.kinematic ? 1 : 0);
   b.clump.push_back(kNotInClump);
-  state_.lists_valid = false;
+  b.inertia_scale.push_back(sphere.inertia_scale);
+  // The lists are rebuilt at the next Prepare(); existing contacts keep their history (the new
+  // body only appends slots, so the old pairs still name the same bodies).
+  if (state_.lists_valid) rebuild_pending_ = true;
   state_.forces_valid = false;
   prepared_ = false;
   search_configured_ = false;
@@ -103,8 +106,9 @@ void World::ResolveMasses() {
       b.mass[i] = model_.materials[b.material[i]].density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     }
     const double inertia = 0.4 * b.mass[i] * r * r;  // solid sphere
-    b.inv_mass[i] = b.kinematic[i] ? 0.0 : 1.0 / (b.mass[i] * scale);
-    b.inv_inertia[i] = b.kinematic[i] ? 0.0 : 1.0 / (inertia * scale);
+    const double body_scale = scale * b.inertia_scale[i];
+    b.inv_mass[i] = b.kinematic[i] ? 0.0 : 1.0 / (b.mass[i] * body_scale);
+    b.inv_inertia[i] = b.kinematic[i] ? 0.0 : 1.0 / (inertia * body_scale);
   }
 }
 
@@ -279,6 +283,10 @@ void World::Prepare() {
                        "unknown material id (" + std::to_string(model_.materials.size()) +
                            " defined)");
     }
+    if (!(b.inertia_scale[i] > 0.0) || !std::isfinite(b.inertia_scale[i])) {
+      throw InputError(where + " inertia_scale", FormatNumber(b.inertia_scale[i]),
+                       "must be positive and finite");
+    }
     if (!(b.mass[i] >= 0.0) || !std::isfinite(b.mass[i])) {
       throw InputError(where + " mass", FormatNumber(b.mass[i]),
                        "must be positive (or 0 for the material's density)");
@@ -344,6 +352,35 @@ void World::SetBodyVelocity(BodyId id, const Vec3& velocity) {
 
 void World::SetBodyAngularVelocity(BodyId id, const Vec3& angular_velocity) {
   state_.bodies.angular_velocity[IndexOf(id)] = angular_velocity;
+}
+
+void World::SetLocalDamping(double alpha) {
+  WorldOptions changed = model_.options;
+  changed.local_damping = alpha;
+  changed.Validate();
+  model_.options = changed;
+}
+
+void World::SetThreads(int threads) {
+  if (threads == model_.options.threads) return;
+  WorldOptions changed = model_.options;
+  changed.threads = threads;
+  changed.Validate();
+  model_.options = changed;
+  prepared_ = false;  // per-thread buffers are sized in Prepare()
+  search_configured_ = false;
+  if (state_.lists_valid) rebuild_pending_ = true;
+}
+
+void World::SetInertiaScale(std::uint32_t group_mask, double scale) {
+  if (!(scale > 0.0) || !std::isfinite(scale)) {
+    throw InputError("inertia_scale", FormatNumber(scale), "must be positive and finite");
+  }
+  Bodies& b = state_.bodies;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    if ((b.groups[i] & group_mask) && b.clump[i] == kNotInClump) b.inertia_scale[i] = scale;
+  }
+  prepared_ = false;
 }
 
 void World::SetAppliedForce(BodyId id, const Vec3& force) {

@@ -54,6 +54,8 @@ struct SphereSpec {
   std::uint32_t groups = 0;  // bit mask
   bool kinematic = false;    // moves at its velocity, unaffected by forces (e.g. a fixed sphere)
   double mass = 0.0;         // [kg]; 0 computes it from the material density
+  // Inertial mass multiplier of this sphere [-], > 0 (Bodies::inertia_scale): 1 = none.
+  double inertia_scale = 1.0;
 };
 
 // The immutable part of a scene (MuJoCo's mjModel).
@@ -135,6 +137,15 @@ class World {
   void SetBodyVelocity(BodyId id, const Vec3& velocity);
   void SetBodyAngularVelocity(BodyId id, const Vec3& angular_velocity);
   void SetAppliedForce(BodyId id, const Vec3& force);
+  // Changes PFC's local damping coefficient for the steps that follow (e.g. 0.7 while a
+  // specimen is prepared, 0 for the dynamic test on it). Throws InputError outside [0, 1).
+  void SetLocalDamping(double alpha);
+  // OpenMP threads for the steps that follow (0: omp_get_max_threads()), e.g. for a world loaded
+  // from a snapshot saved by a run with another count. Results depend on the count.
+  void SetThreads(int threads);
+  // Sets Bodies::inertia_scale of every free sphere in any of the groups (> 0, finite; the time
+  // step is recomputed at the next Prepare()). Throws InputError for a bad scale.
+  void SetInertiaScale(std::uint32_t group_mask, double scale);
   // Changes the periodic box; with remap, positions scale affinely with it.
   void ResizeDomain(const Vec3& lower, const Vec3& upper, bool remap_positions);
 

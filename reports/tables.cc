@@ -8,6 +8,7 @@
 #include <fstream>
 #include <numeric>
 
+#include "reports/cyclic_table.h"
 #include "study/config/config_file.h"
 #include "study/config/study_parser.h"
 
@@ -184,6 +185,9 @@ ReportFiles WriteReportTables(const ResultStore& store, const std::string& direc
     } else {
       md.Print("No successful evaluation yet.\n");
     }
+  }
+  if (have_spec && spec.test.name == "cyclic_plate") {
+    WriteCyclicTable(store, spec, directory, result);
   }
   return result;
 }

@@ -19,6 +19,12 @@ add_library(interlock_study
   virtual_tests/compression_test.cc
   virtual_tests/clump_scene.cc
   virtual_tests/repose_test.cc
+  virtual_tests/cyclic_plate_test.cc
+  cyclic/layer_metrics.cc
+  cyclic/layer_specimen.cc
+  cyclic/plate_load.cc
+  cyclic/rut_fit.cc
+  cyclic/specimen_file.cc
   metrics/heap_surface.cc
   runner/progress.cc
   runner/study_runner.cc

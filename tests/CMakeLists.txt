@@ -8,6 +8,7 @@ add_executable(engine_tests
   engine/walls_test.cc
   engine/anomaly_test.cc
   engine/domain_test.cc
+  engine/world_edit_test.cc
 )
 target_link_libraries(engine_tests PRIVATE interlock_study GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
@@ -38,7 +39,7 @@ add_test(NAME engine_long_tests COMMAND engine_long_tests)
 set_tests_properties(engine_long_tests PROPERTIES LABELS long TIMEOUT 3600)
 
 # Component test folders own their CMakeLists.txt.
-foreach(component study optimizers runner geogrid geogrid_lab morphology gradation)
+foreach(component study optimizers runner geogrid geogrid_lab morphology gradation cyclic)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt AND
      NOT component IN_LIST INTERLOCK_SKIP_COMPONENTS)
     add_subdirectory(${component})

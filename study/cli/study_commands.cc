@@ -126,6 +126,12 @@ void Check(const std::string& path) {
   }
   std::string text;
   const StudySpec spec = LoadOrExit(path, text);
+  try {
+    CheckBeforeRun(spec);
+  } catch (const ConfigError& e) {
+    fmt::print(stderr, "{}\n", ConfigError(path, e.issues()).what());
+    throw ExitCode{kExitBadInput};
+  }
   fmt::print("{}: valid {} study '{}' ({} design variables, test '{}')\n", path,
              ToString(spec.kind), spec.name, spec.design.variables.size(), spec.test.name);
 }

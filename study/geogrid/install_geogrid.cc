@@ -9,7 +9,8 @@
 namespace interlock::geogrid {
 
 std::vector<BodyId> InstallGeogrid(World& world, const GeogridGeometry& g, MaterialId material,
-                                   BondTypeId bond_type, std::uint32_t groups) {
+                                   BondTypeId bond_type, std::uint32_t groups,
+                                   double inertia_scale) {
   if (g.periodic) {
     const Domain& d = world.domain();
     const char* axis_name[2] = {"x", "y"};
@@ -33,6 +34,7 @@ std::vector<BodyId> InstallGeogrid(World& world, const GeogridGeometry& g, Mater
     s.radius = g.radius[i];
     s.material = material;
     s.groups = groups;
+    s.inertia_scale = inertia_scale;
     ids.push_back(world.AddSphere(s));
   }
   for (const auto& [a, b] : g.bonds) world.AddBond(ids[a], ids[b], bond_type);

@@ -15,7 +15,10 @@ namespace interlock::geogrid {
 // and bonds of `g` to `world` and returns the stable body ids in geometry order (ids[i] is
 // sphere i). A periodic sheet needs a world periodic along x and y with the sheet's box lengths
 // (relative 1e-9), or its ribs would not close across the faces: otherwise InputError.
+// `inertia_scale` multiplies every sphere's inertial mass (SphereSpec::inertia_scale; selective
+// mass scaling of the geogrid in a specimen of much heavier aggregate).
 std::vector<BodyId> InstallGeogrid(World& world, const GeogridGeometry& g, MaterialId material,
-                                   BondTypeId bond_type, std::uint32_t groups);
+                                   BondTypeId bond_type, std::uint32_t groups,
+                                   double inertia_scale = 1.0);
 
 }  // namespace interlock::geogrid

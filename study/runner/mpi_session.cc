@@ -1,5 +1,8 @@
 #include "study/runner/mpi_session.h"
 
+#include <chrono>
+#include <thread>
+
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -27,8 +30,21 @@ void SendText(const std::string& text, int to, int tag) {
   MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD);
 }
 
+// MPI_Probe, but sleeping between polls: OpenMPI's blocking calls spin, so a rank 0 waiting for
+// results (or a worker waiting for a task) would otherwise keep a core busy — on a machine with
+// as many cores as workers, a third of the CPU for -np 3 on 2 cores. A task takes seconds or
+// hours, so a millisecond of latency costs nothing.
+void PoliteProbe(int from, int tag, MPI_Status& status) {
+  int flag = 0;
+  while (true) {
+    MPI_Iprobe(from, tag, MPI_COMM_WORLD, &flag, &status);
+    if (flag) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
 std::string ReceiveText(int from, int tag, MPI_Status& status) {
-  MPI_Probe(from, tag, MPI_COMM_WORLD, &status);
+  PoliteProbe(from, tag, status);
   int count = 0;
   MPI_Get_count(&status, MPI_CHAR, &count);
   std::string text(static_cast<std::size_t>(count), '\0');
@@ -108,7 +124,7 @@ void MpiSession::ServeTasks() {
 #ifdef INTERLOCK_HAVE_MPI
   while (true) {
     MPI_Status status;
-    MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+    PoliteProbe(0, MPI_ANY_TAG, status);
     if (status.MPI_TAG == kTagStop) {
       ReceiveText(0, kTagStop, status);
       return;

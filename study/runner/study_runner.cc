@@ -304,10 +304,26 @@ nlohmann::json ParametersAt(const StudySpec& spec, const std::vector<double>& po
   return document.at("test").value("parameters", nlohmann::json::object());
 }
 
-StudyOutcome RunStudy(const StudySpec& spec, const std::string& config_text,
-                      const RunnerOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  // --- everything that can be checked before a run ---
+namespace {
+
+// Defaults that depend on where the study runs: a cyclic plate test keeps its prepared
+// specimens beside the store (DIR/specimens), so that a resumed or extended study, and the
+// unstabilized twin of a stabilized run, never prepare a specimen twice.
+StudySpec WithRunDefaults(const StudySpec& given, const RunnerOptions& options) {
+  StudySpec spec = given;
+  if (spec.test.name != "cyclic_plate") return spec;
+  nlohmann::json& parameters = spec.document["test"]["parameters"];
+  if (!parameters.is_object()) parameters = nlohmann::json::object();
+  if (!parameters.contains("specimen_cache")) {
+    parameters["specimen_cache"] = options.out_dir + "/specimens";
+  }
+  spec.test.parameters = parameters;
+  return spec;
+}
+
+}  // namespace
+
+void CheckBeforeRun(const StudySpec& spec) {
   std::unique_ptr<VirtualTest> test = MakeVirtualTest(spec.test.name);
   if (!test) {
     std::string known;
@@ -352,6 +368,18 @@ StudyOutcome RunStudy(const StudySpec& spec, const std::string& config_text,
     }
   }
   if (!issues.empty()) throw ConfigError("", issues);
+}
+
+StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
+                      const RunnerOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const StudySpec spec = WithRunDefaults(given, options);
+  CheckBeforeRun(spec);
+  std::unique_ptr<VirtualTest> test = MakeVirtualTest(spec.test.name);
+  const bool calibrate = spec.kind == StudyKind::kCalibrate;
+  const std::string metric = calibrate ? spec.calibrate.metric
+                             : spec.objective ? spec.objective->metric
+                                              : test->Metrics().front();
 
   // --- the store ---
   Provenance provenance;

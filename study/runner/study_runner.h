@@ -46,6 +46,11 @@ struct StudyOutcome {
   double framework_seconds = 0.0;  // wall time outside the virtual tests (overhead)
 };
 
+// Everything that can be checked before a run: the test exists, design variables point into its
+// parameters, the test accepts its parameters at the start point (its own Check()), the
+// objective and constraint metrics are ones it reports. Throws ConfigError listing every issue.
+void CheckBeforeRun(const StudySpec& spec);
+
 // Throws ConfigError for problems found before any evaluation (unknown test, parameters the
 // test rejects, an objective metric the test does not report), StoreError for store problems.
 StudyOutcome RunStudy(const StudySpec& spec, const std::string& config_text,

@@ -319,6 +319,14 @@ void WriteDataset(hid_t parent, const std::string& name, const std::vector<std::
   WriteNumericDataset(parent, name, values, H5T_STD_U64LE, H5T_NATIVE_UINT64);
 }
 
+void WriteDataset(hid_t parent, const std::string& name, const std::vector<std::uint8_t>& values) {
+  WriteNumericDataset(parent, name, values, H5T_STD_U8LE, H5T_NATIVE_UINT8);
+}
+
+std::vector<std::uint8_t> ReadBytes(hid_t parent, const std::string& name) {
+  return ReadNumericDataset<std::uint8_t>(parent, name, H5T_NATIVE_UINT8);
+}
+
 void WriteDataset(hid_t parent, const std::string& name, const std::vector<std::string>& values) {
   Hid type = StringType();
   Hid space = VectorSpace(values.size(), false);

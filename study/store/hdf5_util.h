@@ -79,11 +79,13 @@ void WriteDataset(hid_t parent, const std::string& name, const std::vector<doubl
 void WriteDataset(hid_t parent, const std::string& name, const std::vector<std::int64_t>& values);
 void WriteDataset(hid_t parent, const std::string& name, const std::vector<std::uint64_t>& values);
 void WriteDataset(hid_t parent, const std::string& name, const std::vector<std::string>& values);
+void WriteDataset(hid_t parent, const std::string& name, const std::vector<std::uint8_t>& values);
 void WriteScalarString(hid_t parent, const std::string& name, const std::string& value);
 std::vector<double> ReadDoubles(hid_t parent, const std::string& name);
 std::vector<std::int64_t> ReadInt64s(hid_t parent, const std::string& name);
 std::vector<std::uint64_t> ReadUint64s(hid_t parent, const std::string& name);
 std::vector<std::string> ReadStrings(hid_t parent, const std::string& name);
+std::vector<std::uint8_t> ReadBytes(hid_t parent, const std::string& name);
 std::string ReadScalarString(hid_t parent, const std::string& name);
 
 // An (n, 2) dataset of doubles, columns x and y; chunked and deflate-compressed when large.

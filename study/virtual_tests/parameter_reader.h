@@ -77,6 +77,8 @@ class ParameterReader {
     return v.get<std::string>();
   }
   bool Has(const std::string& key) const { return p_.is_object() && p_.contains(key); }
+  // Marks a key the caller reads itself (a nested object, an array) as known.
+  void Allow(const std::string& key) { known_.insert(key); }
 
   // Reports every key that no reader call asked for (call last).
   void RejectUnknownKeys() {

@@ -2,6 +2,7 @@
 
 #include "study/virtual_tests/analytic_test.h"
 #include "study/virtual_tests/compression_test.h"
+#include "study/virtual_tests/cyclic_plate_test.h"
 #include "study/virtual_tests/flexural_test.h"
 #include "study/virtual_tests/repose_test.h"
 #include "study/virtual_tests/rib_tensile_test.h"
@@ -14,11 +15,13 @@ std::unique_ptr<VirtualTest> MakeVirtualTest(const std::string& name) {
   if (name == "angle_of_repose") return std::make_unique<ReposeTest>();
   if (name == "flexural_rigidity") return std::make_unique<FlexuralTest>();
   if (name == "sheet_compression") return std::make_unique<CompressionTest>();
+  if (name == "cyclic_plate") return std::make_unique<CyclicPlateTest>();
   return nullptr;
 }
 
 std::vector<std::string> KnownVirtualTests() {
-  return {"analytic", "rib_tensile", "flexural_rigidity", "sheet_compression", "angle_of_repose"};
+  return {"analytic", "rib_tensile", "flexural_rigidity", "sheet_compression", "angle_of_repose",
+          "cyclic_plate"};
 }
 
 }  // namespace interlock

@@ -83,9 +83,9 @@ TEST(Cli, AllSchemaErrorsAreReportedAtOnceWithPointers) {
 
 TEST(Cli, UnavailableTestIsExitTwo) {
   const fs::path dir = TempDir("unavailable");
-  const fs::path config = WriteFile(dir / "plate.json", R"({
-    "name": "plate", "kind": "single",
-    "test": {"name": "cyclic_plate", "parameters": {}}
+  const fs::path config = WriteFile(dir / "pullout.json", R"({
+    "name": "pullout", "kind": "single",
+    "test": {"name": "pullout", "parameters": {}}
   })");
   const Result r = RunCli("run " + config.string() + " --out " + (dir / "out").string());
   EXPECT_EQ(r.status, 2) << r.output;

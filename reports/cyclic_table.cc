@@ -1,0 +1,160 @@
+#include "reports/cyclic_table.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <vector>
+
+namespace interlock {
+namespace {
+
+// Peralta (2016) §5.3.3: "a final surface deformation equal to 14.2 mm, while the
+// non-stabilized one exhibited ... 21.2 mm" (BM50, Figure 5.12); "19.2 mm ... 18.2 mm" (BM70,
+// Figure 5.13). TX190L, PSR 2.1, 40 % fines by mass, 500 cycles.
+constexpr ThesisCyclicResult kThesis[] = {
+    {"BM50", 0.5, 14.2e-3, 21.2e-3},
+    {"BM70", 0.7, 19.2e-3, 18.2e-3},
+};
+
+struct Stat {
+  double mean = std::nan("");
+  double std_error = std::nan("");
+  int n = 0;
+};
+
+Stat Of(const EvaluationRecord& e, const std::string& metric) {
+  std::vector<double> v;
+  for (const ReplicateResult& r : e.replicates) {
+    if (r.status != EvaluationStatus::kOk) continue;
+    const auto it = r.metrics.find(metric);
+    if (it != r.metrics.end() && std::isfinite(it->second)) v.push_back(it->second);
+  }
+  Stat s;
+  s.n = static_cast<int>(v.size());
+  if (v.empty()) return s;
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  s.mean = sum / s.n;
+  double ss = 0.0;
+  for (double x : v) ss += (x - s.mean) * (x - s.mean);
+  s.std_error = s.n > 1 ? std::sqrt(ss / (s.n - 1)) / std::sqrt(static_cast<double>(s.n)) : 0.0;
+  return s;
+}
+
+// "14.2 ± 0.4" in millimetres ("-" when missing).
+std::string Mm(const Stat& s) {
+  if (!std::isfinite(s.mean)) return "-";
+  if (s.n > 1) return fmt::format("{:.1f} ± {:.1f}", 1e3 * s.mean, 1e3 * s.std_error);
+  return fmt::format("{:.1f}", 1e3 * s.mean);
+}
+
+std::string Percent(const Stat& s) {
+  if (!std::isfinite(s.mean)) return "-";
+  if (s.n > 1) return fmt::format("{:.0f} ± {:.0f}", 100 * s.mean, 100 * s.std_error);
+  return fmt::format("{:.0f}", 100 * s.mean);
+}
+
+// The value of test parameter `name` at this evaluation: a design variable's, else the config's.
+double Parameter(const StudySpec& spec, const EvaluationRecord& e, const std::string& name,
+                 double fallback) {
+  for (std::size_t i = 0; i < spec.design.variables.size() && i < e.point.size(); ++i) {
+    const VariableSpec& v = spec.design.variables[i];
+    const std::string path = v.path.empty() ? "/test/parameters/" + v.name : v.path;
+    if (path != "/test/parameters/" + name) continue;
+    if (i < e.labels.size() && !e.labels[i].empty()) {
+      try {
+        return std::stod(e.labels[i]);
+      } catch (const std::exception&) {
+        return fallback;
+      }
+    }
+    return e.point[i];
+  }
+  const nlohmann::json& p = spec.test.parameters;
+  return p.contains(name) && p.at(name).is_number() ? p.at(name).get<double>() : fallback;
+}
+
+std::string Product(const StudySpec& spec) {
+  const nlohmann::json& p = spec.test.parameters;
+  if (p.contains("geogrid") && p.at("geogrid").contains("product")) {
+    return p.at("geogrid").at("product").get<std::string>();
+  }
+  return "TX190L";
+}
+
+}  // namespace
+
+const ThesisCyclicResult* FindThesisCase(const std::string& product, double dmax_over_rib,
+                                         double size_ratio, double fines_mass_fraction) {
+  if (product != "TX190L" || std::abs(size_ratio - 2.1) > 1e-6 ||
+      std::abs(fines_mass_fraction - 0.4) > 1e-6) {
+    return nullptr;
+  }
+  for (const ThesisCyclicResult& t : kThesis) {
+    if (std::abs(dmax_over_rib - t.dmax_over_rib) < 1e-6) return &t;
+  }
+  return nullptr;
+}
+
+void WriteCyclicTable(const ResultStore& store, const StudySpec& spec, const std::string& directory,
+                      ReportFiles& files) {
+  const std::string md_path = directory + "/cyclic.md";
+  const std::string csv_path = directory + "/cyclic.csv";
+  std::ofstream md(md_path), csv(csv_path);
+  if (!md || !csv) throw StoreError("cannot write '" + md_path + "' or '" + csv_path + "'");
+  const std::string product = Product(spec);
+  md << fmt::format(
+      "# Cyclic plate load test: {} ({} geogrid)\n\n"
+      "Rut = drop of the plate centre below its height at first contact, read when the plate's "
+      "contact force reaches the stop force; mean ± standard error over the replicates; benefit = "
+      "1 − rut / rut without geogrid. \"extrap.\" = power-law fit a·N^b of the run's rut curve "
+      "evaluated at the extrapolation cycle. Thesis: Peralta (2016) §5.3.3, 500 cycles.\n\n"
+      "| case | Dmax/rib | Dmax [mm] | PSR | fines | cycles | replicates | rut [mm] | rut, no "
+      "geogrid [mm] | benefit [%] | rut extrap. [mm] | no geogrid extrap. [mm] | benefit extrap. "
+      "[%] | thesis rut [mm] | thesis no geogrid [mm] | thesis benefit [%] |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+      store.study_name(), product);
+  csv << "evaluation,case,dmax_over_rib,coarse_diameter,size_ratio,fines_mass_fraction,cycles,"
+         "replicates,rut,rut_se,rut_unstabilized,rut_unstabilized_se,geogrid_benefit,"
+         "rut_power_extrapolated,rut_unstabilized_power_extrapolated,"
+         "geogrid_benefit_extrapolated,thesis_rut,thesis_rut_unstabilized\n";
+  for (const EvaluationRecord& e : store.evaluations()) {
+    const double dmax_over_rib = Parameter(spec, e, "dmax_over_rib", 0.5);
+    const double size_ratio = Parameter(spec, e, "size_ratio", 2.1);
+    const double fines = Parameter(spec, e, "fines_mass_fraction", 0.4);
+    const ThesisCyclicResult* thesis = FindThesisCase(product, dmax_over_rib, size_ratio, fines);
+    const Stat rut = Of(e, "rut"), bare = Of(e, "rut_unstabilized");
+    const Stat benefit = Of(e, "geogrid_benefit"), cycles = Of(e, "cycles_run");
+    const Stat dmax = Of(e, "coarse_diameter");
+    const Stat rut_x = Of(e, "rut_power_extrapolated");
+    const Stat bare_x = Of(e, "rut_unstabilized_power_extrapolated");
+    const Stat benefit_x = Of(e, "geogrid_benefit_extrapolated");
+    const std::string name = thesis ? thesis->name : fmt::format("#{}", e.index);
+    std::string t_rut = "-", t_bare = "-", t_benefit = "-";
+    if (thesis) {
+      t_rut = fmt::format("{:.1f}", 1e3 * thesis->rut_stabilized);
+      t_bare = fmt::format("{:.1f}", 1e3 * thesis->rut_unstabilized);
+      t_benefit = fmt::format("{:.0f}", 100 * (1.0 - thesis->rut_stabilized / thesis->rut_unstabilized));
+    }
+    md << fmt::format("| {} | {:.3g} | {:.1f} | {:.3g} | {:.3g} | {:.0f} | {} | {} | {} | {} | {} | "
+                      "{} | {} | {} | {} | {} |\n",
+                      name, dmax_over_rib, 1e3 * dmax.mean, size_ratio, fines, cycles.mean, rut.n,
+                      Mm(rut), Mm(bare), Percent(benefit), Mm(rut_x), Mm(bare_x),
+                      Percent(benefit_x), t_rut, t_bare, t_benefit);
+    csv << fmt::format("{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{:.17g},{:.17g},"
+                       "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{}\n",
+                       e.index, name, dmax_over_rib, dmax.mean, size_ratio, fines, cycles.mean,
+                       rut.n, rut.mean, rut.std_error, bare.mean, bare.std_error, benefit.mean,
+                       rut_x.mean, bare_x.mean, benefit_x.mean,
+                       thesis ? fmt::format("{:.17g}", thesis->rut_stabilized) : "",
+                       thesis ? fmt::format("{:.17g}", thesis->rut_unstabilized) : "");
+  }
+  md.close();
+  csv.close();
+  if (!md || !csv) throw StoreError("writing '" + md_path + "' failed (disk full?)");
+  files.files.push_back(md_path);
+  files.files.push_back(csv_path);
+}
+
+}  // namespace interlock

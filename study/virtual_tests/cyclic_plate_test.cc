@@ -1,0 +1,405 @@
+#include "study/virtual_tests/cyclic_plate_test.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <unistd.h>
+
+#include "engine/error.h"
+#include "study/cyclic/layer_specimen.h"
+#include "study/cyclic/plate_load.h"
+#include "study/cyclic/rut_fit.h"
+#include "study/gradation/packing.h"
+#include "study/virtual_tests/parameter_reader.h"
+
+namespace interlock {
+namespace {
+
+namespace cy = interlock::cyclic;
+
+struct CyclicOptions {
+  cy::SpecimenSpec specimen;
+  cy::PlateTestOptions plate;
+  bool twin = false;
+  double fit_first_cycle = 1.0;
+  double extrapolate_to = 500.0;
+  std::string specimen_cache;
+  bool log_progress = false;
+  double loading_inertia_scale = 0.0;  // geogrid inertia scale while loading; 0: preparation's
+};
+
+// A nested object read by its own reader (its keys checked against what it reads).
+const nlohmann::json& Nested(const nlohmann::json& p, const std::string& key) {
+  static const nlohmann::json empty = nlohmann::json::object();
+  return p.is_object() && p.contains(key) ? p.at(key) : empty;
+}
+
+CyclicOptions Read(const nlohmann::json& p, const std::string& pointer,
+                   std::vector<ConfigIssue>* issues) {
+  CyclicOptions o;
+  cy::SpecimenSpec& s = o.specimen;
+  ParameterReader r(p, pointer, issues);
+  // The geogrid first: its rib length scales the gradation.
+  r.Allow("geogrid");
+  {
+    ParameterReader g(Nested(p, "geogrid"), pointer + "/geogrid", issues);
+    s.geogrid = ReadGeogridSpecimen(g);
+    g.RejectUnknownKeys();
+  }
+  s.mixture.rib_length = s.geogrid.product.rib_length;
+  s.mixture.dmax_over_rib = r.Positive("dmax_over_rib", 0.5, 10.0);
+  s.mixture.size_ratio = r.Number("size_ratio", 2.1, 1.0, 100.0);
+  s.mixture.fines_mass_fraction = r.Number("fines_mass_fraction", 0.4, 0.0, 1.0);
+  r.Allow("sieve");
+  if (r.Has("sieve")) {
+    // {"sizes": [m, ...], "percent_passing": [%, ...]}: a general gradation.
+    const nlohmann::json& t = p.at("sieve");
+    const std::string where = pointer + "/sieve";
+    gradation::SieveTable table;
+    bool ok = t.is_object();
+    if (ok) {
+      for (const char* key : {"sizes", "percent_passing"}) {
+        if (!t.contains(key) || !t.at(key).is_array()) {
+          if (issues) issues->push_back({where + "/" + key, t.value(key, nlohmann::json()).dump(),
+                                         "must be an array of numbers"});
+          ok = false;
+          continue;
+        }
+        for (const nlohmann::json& v : t.at(key)) {
+          if (!v.is_number()) {
+            if (issues) issues->push_back({where + "/" + key, v.dump(), "must hold numbers"});
+            ok = false;
+          } else {
+            (std::string(key) == "sizes" ? table.sizes : table.percent_passing).push_back(v.get<double>());
+          }
+        }
+      }
+      for (const auto& [key, value] : t.items()) {
+        if (key != "sizes" && key != "percent_passing" && issues) {
+          issues->push_back({where + "/" + key, value.dump(), "unknown key (allowed: sizes, percent_passing)"});
+        }
+      }
+    } else if (issues) {
+      issues->push_back({where, t.dump(), "must be an object {\"sizes\": [...], \"percent_passing\": [...]}"});
+    }
+    for (const char* key : {"dmax_over_rib", "size_ratio", "fines_mass_fraction"}) {
+      if (r.Has(key)) r.Issue(key, p.at(key).dump(), "give a sieve table or the binary mixture, not both");
+    }
+    if (ok) s.sieve = table;
+  }
+  s.max_particles = r.Integer("max_particles", 200'000, 1, 100'000'000);
+  s.stabilized = r.Boolean("stabilized", true);
+  o.twin = r.Boolean("twin", false);
+  if (o.twin && !s.stabilized) {
+    r.Issue("twin", "true", "needs stabilized = true (the twin is the unstabilized case)");
+  }
+  s.geogrid_inertia_scale = r.Number("geogrid_inertia_scale", 0.0, 0.0, 1e9);
+  s.layer_thickness = r.Positive("layer_thickness", s.layer_thickness, 10.0);
+  s.target_porosity = r.Number("target_porosity", s.target_porosity, 0.2, 0.7, true);
+  s.porosity_tolerance = r.Number("porosity_tolerance", s.porosity_tolerance, 0.0, 0.2);
+  s.periods_x = r.Integer("periods_x", s.periods_x, 1, 1000);
+  s.periods_y = r.Integer("periods_y", s.periods_y, 1, 1000);
+  s.lifts = r.Integer("lifts", s.lifts, 2, 20);
+  s.geogrid_lift = r.Integer("geogrid_lift", s.geogrid_lift, 1, 19);
+  {
+    ParameterReader a(Nested(p, "aggregate"), pointer + "/aggregate", issues);
+    cy::AggregateContact& c = s.aggregate;
+    c.density = a.Positive("density", c.density, 1e5);
+    c.normal_stiffness = a.Positive("normal_stiffness", c.normal_stiffness, 1e12);
+    c.shear_stiffness = a.Number("shear_stiffness", 0.5 * c.normal_stiffness, 0.0, 1e12);
+    c.friction = a.Number("friction", c.friction, 0.0, 10.0);
+    c.normal_damping = a.Number("normal_damping", c.normal_damping, 0.0, 1.0);
+    a.RejectUnknownKeys();
+  }
+  r.Allow("aggregate");
+  s.subgrade_stiffness = r.Positive("subgrade_stiffness", s.subgrade_stiffness, 1e12);
+  s.subgrade_friction = r.Number("subgrade_friction", s.subgrade_friction, 0.0, 10.0);
+  s.preparation_friction = r.Number("preparation_friction", s.preparation_friction, 0.0, 10.0);
+  s.preparation_damping = r.Number("preparation_damping", s.preparation_damping, 0.0, 0.99);
+  s.pour_solid_fraction = r.Number("pour_solid_fraction", s.pour_solid_fraction, 0.01, 0.35, true);
+  s.surcharge_pressure = r.Number("surcharge_pressure", s.surcharge_pressure, 0.0, 1e8);
+  s.settle_speed = r.Positive("settle_speed", s.settle_speed, 10.0);
+  s.max_settle_time = r.Positive("max_settle_time", s.max_settle_time, 1000.0);
+  s.max_compaction_time = r.Positive("max_compaction_time", s.max_compaction_time, 1000.0);
+  s.time_step_safety = r.Positive("time_step_safety", s.time_step_safety, 1.0);
+  s.threads = r.Integer("threads", 1, 0, 1024);
+
+  cy::PlateTestOptions& l = o.plate;
+  l.cycles = r.Integer("cycles", l.cycles, 1, 1'000'000);
+  l.plate_diameter = r.Positive("plate_diameter", l.plate_diameter, 100.0);
+  l.plate_pebble_radius = r.Positive("plate_pebble_radius", l.plate_pebble_radius, 1.0);
+  l.plate_weight = r.Positive("plate_weight", l.plate_weight, 1e9);
+  l.stop_force = r.Positive("stop_force", l.stop_force, 1e9);
+  l.first_drop_height = r.Number("first_drop_height", s.Dmax(), 0.0, 10.0);
+  l.redrop_gap = r.Number("redrop_gap", l.redrop_gap, 0.0, 1.0);
+  l.max_cycle_time = r.Positive("max_cycle_time", l.max_cycle_time, 100.0);
+  l.porosity_slice = r.Positive("porosity_slice", l.porosity_slice, 10.0);
+  if (r.Has("snapshot_cycles")) {
+    const nlohmann::json& list = p.at("snapshot_cycles");
+    if (!list.is_array()) {
+      r.Issue("snapshot_cycles", list.dump(), "must be an array of cycle numbers");
+    } else {
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        if (!list[k].is_number_integer() || list[k].get<long long>() < 1) {
+          r.Issue("snapshot_cycles/" + std::to_string(k), list[k].dump(), "must be an integer >= 1");
+        } else {
+          l.snapshot_cycles.push_back(list[k].get<int>());
+        }
+      }
+    }
+  }
+  r.Allow("snapshot_cycles");
+  o.fit_first_cycle = r.Number("fit_first_cycle", o.fit_first_cycle, 1.0, 1e9);
+  o.extrapolate_to = r.Number("extrapolate_to", o.extrapolate_to, 1.0, 1e9);
+  o.specimen_cache = r.String("specimen_cache", "");
+  o.log_progress = r.Boolean("log_progress", false);
+  o.loading_inertia_scale = r.Number("geogrid_loading_inertia_scale", 0.0, 0.0, 1e9);
+  r.RejectUnknownKeys();
+
+  // Cross-field rules, as the preparation and the test would throw them.
+  auto record = [&](const InputError& e) {
+    std::string where = e.where();
+    if (where.rfind("gradation/", 0) == 0) where = pointer + "/" + where.substr(10);
+    if (where == "layer/thickness") where = pointer + "/layer_thickness";
+    if (where == "layer/length_x") where = pointer + "/periods_x";
+    if (where == "layer/length_y") where = pointer + "/periods_y";
+    if (where.rfind("gradation", 0) == 0 && where.size() == 9) where = pointer;
+    if (where.rfind(pointer + "/sieve", 0) != 0 && where.rfind("/", 0) != 0) where = pointer + "/" + where;
+    if (issues) issues->push_back({where, e.value(), e.rule()});
+  };
+  try {
+    s.Validate(pointer);
+    gradation::LayerBox box{s.BoxX(), s.BoxY(), s.layer_thickness};
+    if (s.sieve) {
+      gradation::SampleOptions sample;
+      sample.max_particles = s.max_particles;
+      const double expected = gradation::ExpectedParticleCount(
+          *s.sieve, box.Volume() * (1.0 - s.target_porosity), sample.interval_law);
+      if (expected > static_cast<double>(s.max_particles)) {
+        throw InputError(pointer + "/sieve", fmt::format("{:.0f} particles", expected),
+                         fmt::format("needs more particles than max_particles ({}) for this box",
+                                     s.max_particles));
+      }
+    } else {
+      gradation::BinaryMixtureCounts(s.mixture, box, s.target_porosity);
+    }
+    l.Validate(pointer, s.BoxX(), s.BoxY());
+  } catch (const InputError& e) {
+    record(e);
+  }
+  return o;
+}
+
+TimeSeries Series(const std::string& name, const std::string& x_label, const std::string& y_label) {
+  TimeSeries t;
+  t.name = name;
+  t.x_label = x_label;
+  t.y_label = y_label;
+  return t;
+}
+
+// Fits and reports the rut curve of one case under `prefix` ("rut" or "rut_unstabilized").
+void ReportFits(const std::vector<double>& cycles, const std::vector<double>& rut,
+                const CyclicOptions& o, const std::string& prefix, TestOutcome& out) {
+  const cy::RutFit power = cy::FitPowerLaw(cycles, rut, o.fit_first_cycle);
+  const cy::RutFit log = cy::FitLogarithmic(cycles, rut, o.fit_first_cycle);
+  if (power.ok) {
+    out.metrics[prefix + "_power_a"] = power.a;
+    out.metrics[prefix + "_power_b"] = power.b;
+    out.metrics[prefix + "_power_r2"] = power.r_squared;
+    out.metrics[prefix + "_power_extrapolated"] = power.Predict(o.extrapolate_to);
+  }
+  if (log.ok) {
+    out.metrics[prefix + "_log_a"] = log.a;
+    out.metrics[prefix + "_log_b"] = log.b;
+    out.metrics[prefix + "_log_r2"] = log.r_squared;
+    out.metrics[prefix + "_log_extrapolated"] = log.Predict(o.extrapolate_to);
+  }
+}
+
+struct CaseResult {
+  cy::PreparedSpecimen specimen;
+  cy::PlateTestResult test;
+  std::vector<double> cycles, rut;
+};
+
+CaseResult RunCase(const CyclicOptions& o, const cy::SpecimenSpec& spec, std::uint64_t seed,
+                   const std::string& cache) {
+  std::function<void(const std::string&)> log;
+  if (o.log_progress) log = [](const std::string& line) { fmt::print(stderr, "{}\n", line); };
+  CaseResult c{cy::PrepareSpecimen(spec, seed, cache, log), {}, {}, {}};
+  cy::PlateTestOptions plate = o.plate;
+  if (!plate.snapshot_cycles.empty() && !cache.empty()) {
+    plate.snapshot_dir = cache + fmt::format("/snapshots-seed{}-{}", seed,
+                                             spec.stabilized ? "stabilized" : "unstabilized");
+  }
+  std::function<void(const cy::CycleRecord&)> on_cycle;
+  if (o.log_progress) {
+    on_cycle = [](const cy::CycleRecord& r) {
+      fmt::print(stderr, "[cycle {}] rut {:.3f} mm, peak {:.0f} N, {:.4f} s simulated\n", r.cycle,
+                 1e3 * r.rut, r.peak_force, r.duration);
+    };
+  }
+  if (o.loading_inertia_scale > 0.0 && c.specimen.geogrid_spheres > 0) {
+    // The mass-scaling check: the same prepared specimen loaded with another geogrid scale.
+    c.specimen.world.SetInertiaScale(cy::kGeogridGroup, o.loading_inertia_scale);
+    c.specimen.geogrid_inertia_scale = o.loading_inertia_scale;
+  }
+  c.test = cy::RunPlateTest(c.specimen, plate, on_cycle);
+  c.specimen.time_step = c.specimen.world.time_step();
+  for (const cy::CycleRecord& r : c.test.cycles) {
+    c.cycles.push_back(r.cycle);
+    c.rut.push_back(r.rut);
+  }
+  return c;
+}
+
+}  // namespace
+
+std::vector<ConfigIssue> CyclicPlateTest::Check(const nlohmann::json& parameters,
+                                                const std::string& pointer) const {
+  std::vector<ConfigIssue> issues;
+  Read(parameters, pointer, &issues);
+  return issues;
+}
+
+std::vector<std::string> CyclicPlateTest::Metrics() const {
+  return {"rut", "cycles_run", "rut_power_a", "rut_power_b", "rut_power_r2",
+          "rut_power_extrapolated", "rut_log_a", "rut_log_b", "rut_log_r2",
+          "rut_log_extrapolated", "rut_unstabilized", "rut_unstabilized_power_extrapolated",
+          "rut_unstabilized_log_extrapolated", "geogrid_benefit", "geogrid_benefit_extrapolated",
+          "plate_pressure", "peak_force_mean", "layer_porosity", "porosity_lift_1",
+          "porosity_lift_2", "porosity_lift_3", "porosity_lift_4", "surface_height",
+          "coarse_count", "fine_count", "coarse_diameter", "fine_diameter", "geogrid_spheres",
+          "geogrid_inertia_scale", "time_step", "bond_max_tension", "bond_max_compression",
+          "broken_bonds", "particles_in_apertures", "preparation_seconds", "loading_seconds",
+          "specimen_from_cache"};
+}
+
+TestOutcome CyclicPlateTest::Run(const nlohmann::json& parameters, std::uint64_t seed) const {
+  TestOutcome out;
+  const CyclicOptions o = Read(parameters, "/test/parameters", nullptr);
+  // The twin needs the lower lifts twice: without a cache they go to a private temporary one.
+  std::string cache = o.specimen_cache;
+  std::filesystem::path temporary;
+  if (cache.empty() && o.twin) {
+    temporary = std::filesystem::temp_directory_path() /
+                fmt::format("interlock-specimens-{}-{}", ::getpid(), seed);
+    cache = temporary.string();
+  }
+  try {
+    CaseResult main = RunCase(o, o.specimen, seed, cache);
+    const cy::PreparedSpecimen& sp = main.specimen;
+    const cy::PlateTestResult& t = main.test;
+    out.metrics["cycles_run"] = static_cast<double>(t.cycles.size());
+    out.metrics["plate_pressure"] = t.pressure;
+    out.metrics["layer_porosity"] = sp.layer_porosity;
+    for (const cy::LiftRecord& l : sp.lifts) {
+      out.metrics[fmt::format("porosity_lift_{}", l.index)] = l.porosity;
+    }
+    out.metrics["surface_height"] = sp.surface_height;
+    out.metrics["coarse_count"] = static_cast<double>(sp.counts.coarse);
+    out.metrics["fine_count"] = static_cast<double>(sp.counts.fine);
+    out.metrics["coarse_diameter"] = sp.counts.coarse_diameter;
+    out.metrics["fine_diameter"] = sp.counts.fine_diameter;
+    out.metrics["geogrid_spheres"] = sp.geogrid_spheres;
+    out.metrics["geogrid_inertia_scale"] = sp.geogrid_inertia_scale;
+    out.metrics["time_step"] = sp.time_step;
+    out.metrics["preparation_seconds"] = sp.prepared_wall_seconds;
+    out.metrics["loading_seconds"] = t.wall_seconds;
+    out.metrics["specimen_from_cache"] = sp.from_cache ? 1.0 : 0.0;
+    if (!t.cycles.empty()) {
+      const cy::CycleRecord& last = t.cycles.back();
+      out.metrics["rut"] = last.rut;
+      double peak = 0.0;
+      for (const cy::CycleRecord& r : t.cycles) peak += r.peak_force;
+      out.metrics["peak_force_mean"] = peak / static_cast<double>(t.cycles.size());
+      if (sp.geogrid_spheres > 0) {
+        out.metrics["bond_max_tension"] = last.bond_max_tension;
+        out.metrics["bond_max_compression"] = last.bond_max_compression;
+        out.metrics["broken_bonds"] = last.broken_bonds;
+        out.metrics["particles_in_apertures"] = last.particles_in_apertures;
+      }
+    }
+    ReportFits(main.cycles, main.rut, o, "rut", out);
+    TimeSeries rut = Series("rut_vs_cycle", "cycle", "rut [m]");
+    TimeSeries force = Series("peak_force_vs_cycle", "cycle", "peak plate force [N]");
+    TimeSeries at_grid = Series("porosity_at_geogrid_vs_cycle", "cycle", "porosity above geogrid [-]");
+    TimeSeries tension = Series("bond_max_tension_vs_cycle", "cycle", "largest bond tension [N]");
+    for (const cy::CycleRecord& r : t.cycles) {
+      rut.x.push_back(r.cycle);
+      rut.y.push_back(r.rut);
+      force.x.push_back(r.cycle);
+      force.y.push_back(r.peak_force);
+      if (sp.geogrid_spheres > 0) {
+        at_grid.x.push_back(r.cycle);
+        at_grid.y.push_back(r.porosity_above_geogrid);
+        tension.x.push_back(r.cycle);
+        tension.y.push_back(r.bond_max_tension);
+      }
+    }
+    out.series.push_back(rut);
+    out.series.push_back(force);
+    if (!t.cycles.empty()) {
+      for (const auto& [which, record] :
+           {std::pair{"first", &t.cycles.front()}, std::pair{"last", &t.cycles.back()}}) {
+        TimeSeries profile = Series(std::string("porosity_profile_") + which,
+                                    "slab centre height [m]", "porosity [-]");
+        for (std::size_t k = 0; k < record->porosity_profile.size(); ++k) {
+          profile.x.push_back((k + 0.5) * o.plate.porosity_slice);
+          profile.y.push_back(record->porosity_profile[k]);
+        }
+        out.series.push_back(profile);
+      }
+    }
+    if (sp.geogrid_spheres > 0) {
+      out.series.push_back(at_grid);
+      out.series.push_back(tension);
+    }
+    std::string message;
+    if (!t.ok) {
+      message = t.message;
+      out.status = EvaluationStatus::kFailed;
+    }
+    if (o.twin && t.ok) {
+      cy::SpecimenSpec bare = o.specimen;
+      bare.stabilized = false;
+      CaseResult twin = RunCase(o, bare, seed, cache);
+      TimeSeries rut_u = Series("rut_unstabilized_vs_cycle", "cycle", "rut [m]");
+      rut_u.x = twin.cycles;
+      rut_u.y = twin.rut;
+      out.series.push_back(rut_u);
+      ReportFits(twin.cycles, twin.rut, o, "rut_unstabilized", out);
+      out.metrics["loading_seconds"] += twin.test.wall_seconds;
+      out.metrics["preparation_seconds"] += twin.specimen.prepared_wall_seconds;
+      if (!twin.test.ok) {
+        message = "unstabilized twin: " + twin.test.message;
+        out.status = EvaluationStatus::kFailed;
+      } else if (!twin.rut.empty()) {
+        const double bare_rut = twin.rut.back();
+        out.metrics["rut_unstabilized"] = bare_rut;
+        if (bare_rut > 0.0) out.metrics["geogrid_benefit"] = 1.0 - out.metrics["rut"] / bare_rut;
+        const auto a = out.metrics.find("rut_power_extrapolated");
+        const auto b = out.metrics.find("rut_unstabilized_power_extrapolated");
+        if (a != out.metrics.end() && b != out.metrics.end() && b->second > 0.0) {
+          out.metrics["geogrid_benefit_extrapolated"] = 1.0 - a->second / b->second;
+        }
+      }
+    }
+    out.message = message;
+  } catch (const InputError& e) {
+    out.status = EvaluationStatus::kFailed;
+    out.message = e.what();
+  } catch (const std::exception& e) {
+    out.status = EvaluationStatus::kFailed;
+    out.message = e.what();
+  }
+  if (!temporary.empty()) {
+    std::error_code ignored;
+    std::filesystem::remove_all(temporary, ignored);
+  }
+  return out;
+}
+
+}  // namespace interlock

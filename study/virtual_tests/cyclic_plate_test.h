@@ -1,0 +1,63 @@
+// CyclicPlateTest ("cyclic_plate"): thesis chapter V's experiment as a virtual test — a layer of a
+// binary mixture prepared on a soft subgrade, with or without a geogrid, loaded by repeated drops
+// of a 300 mm plate (study/cyclic/layer_specimen.h, plate_load.h); the surface rut is the answer.
+//
+// Parameters (SI units; defaults in brackets). Gradation (the design variables of a search):
+//   dmax_over_rib        Dmax / geogrid rib length (0.5: the thesis's BM50)
+//   size_ratio           Dmax / Dmin (2.1)
+//   fines_mass_fraction  (0.4)
+//   sieve                instead of the three above, a general gradation {"sizes": [m ...],
+//                        "percent_passing": [% ...]} (study/gradation/sieve_gradation.h), sampled
+//                        into spheres for the layer's solid volume; max_particles (200000) caps it
+// Geogrid:
+//   geogrid              {product ("TX190L"), radius_multiplier, spheres_per_rib,
+//                        bond_normal_stiffness(_factor), bond_tensile_strength, contact_friction}
+//                        as the geogrid lab tests read them (geogrid_specimen.h); its rib length
+//                        scales Dmax
+//   stabilized           with the geogrid (true)
+//   twin                 also run the same gradation and seed without the geogrid, from the
+//                        identical lower lifts, and report the benefit (false)
+//   geogrid_inertia_scale  selective mass scaling of the geogrid (0: automatic)
+//   geogrid_loading_inertia_scale  another scale for the loading only (0: the same), to check on
+//                        one prepared specimen that the scaling does not change the rut
+// Specimen: layer_thickness (0.25), target_porosity (0.40), porosity_tolerance (0.01),
+//   periods_x (6), periods_y (3) (TX190L: 0.36 m × 0.312 m), lifts (4), geogrid_lift (2),
+//   aggregate {density 2650, normal_stiffness 2e7, shear_stiffness kn/2, friction 0.7,
+//   normal_damping 0.3}, subgrade_stiffness (4.9e6), subgrade_friction (0.5),
+//   preparation_friction (0.1), preparation_damping (0.3), pour_solid_fraction (0.3),
+//   surcharge_pressure (1e4), settle_speed (0.005, rms), max_settle_time (1.5),
+//   max_compaction_time (3), time_step_safety (0.3)
+// Loading: cycles (500), plate_diameter (0.3), plate_weight (5e4), stop_force (4e4),
+//   first_drop_height (Dmax), redrop_gap (5e-4), max_cycle_time (0.5), porosity_slice (0.025),
+//   snapshot_cycles ([]: World snapshots after these cycles, in specimen_cache/snapshots-…)
+// Rut fits: fit_first_cycle (1), extrapolate_to (500)
+// Run: specimen_cache ("": none; a study sets DIR/specimens), threads (1)
+//
+// Metrics: rut [m] (at the last cycle run), cycles_run, rut_power_a [m], rut_power_b,
+// rut_power_r2, rut_power_extrapolated [m] (at extrapolate_to), rut_log_a [m], rut_log_b [m],
+// rut_log_r2, rut_log_extrapolated [m]; twin only: rut_unstabilized [m],
+// rut_unstabilized_power_extrapolated [m], geogrid_benefit (1 − rut / rut_unstabilized),
+// geogrid_benefit_extrapolated; plate_pressure [Pa], peak_force_mean [N], layer_porosity,
+// porosity_lift_1 … porosity_lift_N, surface_height [m], coarse_count, fine_count,
+// coarse_diameter [m], fine_diameter [m], geogrid_spheres, geogrid_inertia_scale, time_step [s],
+// bond_max_tension [N], bond_max_compression [N], broken_bonds, particles_in_apertures,
+// preparation_seconds, loading_seconds, specimen_from_cache.
+// Series: rut_vs_cycle, rut_unstabilized_vs_cycle (twin), peak_force_vs_cycle,
+// porosity_profile_first, porosity_profile_last (height [m], porosity), porosity_at_geogrid_vs_cycle,
+// bond_max_tension_vs_cycle.
+#pragma once
+
+#include "study/virtual_tests/virtual_test.h"
+
+namespace interlock {
+
+class CyclicPlateTest : public VirtualTest {
+ public:
+  std::string name() const override { return "cyclic_plate"; }
+  std::vector<ConfigIssue> Check(const nlohmann::json& parameters,
+                                 const std::string& pointer) const override;
+  std::vector<std::string> Metrics() const override;
+  TestOutcome Run(const nlohmann::json& parameters, std::uint64_t seed) const override;
+};
+
+}  // namespace interlock

@@ -1,0 +1,102 @@
+// The cyclic_plate test's parameter checks: every bad input the issue lists is refused before any
+// simulation, with the JSON pointer of the offending parameter.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "study/virtual_tests/virtual_test.h"
+
+namespace interlock {
+namespace {
+
+std::vector<ConfigIssue> CheckOf(const nlohmann::json& p) {
+  return MakeVirtualTest("cyclic_plate")->Check(p, "/test/parameters");
+}
+
+// True when some issue names `pointer` and its rule contains `words`.
+bool Names(const std::vector<ConfigIssue>& issues, const std::string& pointer,
+           const std::string& words) {
+  for (const ConfigIssue& i : issues) {
+    if (i.pointer == pointer && i.rule.find(words) != std::string::npos) return true;
+  }
+  return false;
+}
+
+std::string All(const std::vector<ConfigIssue>& issues) {
+  std::string s;
+  for (const ConfigIssue& i : issues) s += i.pointer + " = " + i.value + ": " + i.rule + "\n";
+  return s;
+}
+
+TEST(CyclicPlateCheck, DefaultsAreValid) {
+  const auto issues = CheckOf(nlohmann::json::object());
+  EXPECT_TRUE(issues.empty()) << All(issues);
+  const auto test = MakeVirtualTest("cyclic_plate");
+  ASSERT_NE(test, nullptr);
+  const std::vector<std::string> metrics = test->Metrics();
+  EXPECT_NE(std::find(metrics.begin(), metrics.end(), "geogrid_benefit"), metrics.end());
+}
+
+TEST(CyclicPlateCheck, FractionsOutsideZeroOne) {
+  const auto issues = CheckOf({{"fines_mass_fraction", 1.2}});
+  EXPECT_TRUE(Names(issues, "/test/parameters/fines_mass_fraction", "must be in [0"))
+      << All(issues);
+  EXPECT_TRUE(Names(CheckOf({{"fines_mass_fraction", -0.1}}),
+                    "/test/parameters/fines_mass_fraction", "must be in [0"));
+}
+
+TEST(CyclicPlateCheck, DmaxLargerThanALiftOrTheLayer) {
+  // 1.5 × 60 mm = 90 mm: more than one 62.5 mm lift of a 250 mm layer.
+  const auto issues = CheckOf({{"dmax_over_rib", 1.5}});
+  EXPECT_TRUE(Names(issues, "/test/parameters/dmax_over_rib", "larger than one lift"))
+      << All(issues);
+  const auto thin = CheckOf({{"layer_thickness", 0.02}});
+  EXPECT_FALSE(thin.empty());
+}
+
+TEST(CyclicPlateCheck, PlateLargerThanTheBox) {
+  const auto issues = CheckOf({{"plate_diameter", 0.5}});
+  EXPECT_TRUE(Names(issues, "/test/parameters/plate_diameter", "smaller side")) << All(issues);
+}
+
+TEST(CyclicPlateCheck, StopForceAbovePlateWeight) {
+  const auto issues = CheckOf({{"stop_force", 6e4}});
+  EXPECT_TRUE(Names(issues, "/test/parameters/stop_force", "below plate_weight")) << All(issues);
+}
+
+TEST(CyclicPlateCheck, UnknownKeysAndNestedObjects) {
+  EXPECT_TRUE(Names(CheckOf({{"cycels", 10}}), "/test/parameters/cycels", "unknown key"));
+  EXPECT_TRUE(Names(CheckOf({{"aggregate", {{"friction", -1}}}}),
+                    "/test/parameters/aggregate/friction", "must be in"));
+  EXPECT_TRUE(Names(CheckOf({{"geogrid", {{"product", "TX190"}}}}),
+                    "/test/parameters/geogrid/product", "TX190L"));
+}
+
+TEST(CyclicPlateCheck, TwinNeedsTheStabilizedCase) {
+  EXPECT_TRUE(Names(CheckOf({{"twin", true}, {"stabilized", false}}), "/test/parameters/twin",
+                    "stabilized"));
+}
+
+TEST(CyclicPlateCheck, ParticlesThatCannotFitTheBox) {
+  // A box of one period in y (0.104 m) cannot hold a 0.06 m sphere beside its own image.
+  const auto issues = CheckOf({{"dmax_over_rib", 0.9}, {"periods_y", 1}, {"plate_diameter", 0.1}});
+  EXPECT_TRUE(Names(issues, "/test/parameters/dmax_over_rib", "half the box")) << All(issues);
+}
+
+TEST(CyclicPlateCheck, SieveTables) {
+  const nlohmann::json sieve = {{"sizes", {0.01, 0.02, 0.03}}, {"percent_passing", {0, 40, 100}}};
+  EXPECT_TRUE(CheckOf({{"sieve", sieve}}).empty()) << All(CheckOf({{"sieve", sieve}}));
+  EXPECT_TRUE(Names(CheckOf({{"sieve", sieve}, {"size_ratio", 3.0}}), "/test/parameters/size_ratio",
+                    "not both"));
+  const nlohmann::json unsorted = {{"sizes", {0.02, 0.01}}, {"percent_passing", {0, 100}}};
+  const auto issues = CheckOf({{"sieve", unsorted}});
+  ASSERT_FALSE(issues.empty());
+  EXPECT_EQ(issues[0].pointer.rfind("/test/parameters/sieve/sizes", 0), 0u) << All(issues);
+  // 1 mm fines throughout would need millions of particles.
+  const nlohmann::json fine = {{"sizes", {0.001, 0.002}}, {"percent_passing", {0, 100}}};
+  EXPECT_TRUE(Names(CheckOf({{"sieve", fine}}), "/test/parameters/sieve", "max_particles"))
+      << All(CheckOf({{"sieve", fine}}));
+}
+
+}  // namespace
+}  // namespace interlock

@@ -1,0 +1,54 @@
+// A whole cyclic plate test on a reduced specimen (long label: minutes): two lifts of BM50 in the
+// TX190L box, a geogrid on lift 1, a few cycles. Checks what must hold whatever the numbers:
+// the preparation reaches its porosity, the specimen is cached and reused bit for bit, the plate
+// reaches the stop force every cycle and the rut never decreases by more than the elastic
+// rebound, the unstabilized twin starts from the same lower lift.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "study/virtual_tests/virtual_test.h"
+
+namespace interlock {
+namespace {
+
+TEST(CyclicPlateRun, ReducedSpecimenEndToEnd) {
+  const std::filesystem::path cache =
+      std::filesystem::temp_directory_path() / "interlock-cyclic-run-test";
+  std::filesystem::remove_all(cache);
+  const nlohmann::json p = {{"layer_thickness", 0.125}, {"lifts", 2}, {"geogrid_lift", 1},
+                            {"cycles", 4}, {"twin", true}, {"max_settle_time", 1.0},
+                            {"specimen_cache", cache.string()}};
+  const auto test = MakeVirtualTest("cyclic_plate");
+  ASSERT_TRUE(test->Check(p, "/test/parameters").empty());
+  const TestOutcome first = test->Run(p, 1);
+  ASSERT_EQ(first.status, EvaluationStatus::kOk) << first.message;
+  const auto& m = first.metrics;
+  EXPECT_EQ(m.at("cycles_run"), 4.0);
+  EXPECT_LE(m.at("layer_porosity"), 0.41);
+  EXPECT_GT(m.at("rut"), 0.0);
+  EXPECT_GT(m.at("rut_unstabilized"), 0.0);
+  EXPECT_GT(m.at("geogrid_spheres"), 3000.0);
+  EXPECT_GT(m.at("geogrid_inertia_scale"), 1.0);
+  EXPECT_NEAR(m.at("plate_pressure"), 40e3 / (3.14159265358979 * 0.15 * 0.15), 1.0);
+  EXPECT_GE(m.at("peak_force_mean"), 40e3);
+  EXPECT_EQ(m.at("specimen_from_cache"), 0.0);
+  // Both cases' specimens and the shared lower lift are in the cache.
+  int snapshots = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(cache)) {
+    if (entry.path().extension() == ".h5") ++snapshots;
+  }
+  EXPECT_EQ(snapshots, 3);
+  // The second run loads the prepared specimens and gives the same numbers.
+  const TestOutcome again = test->Run(p, 1);
+  ASSERT_EQ(again.status, EvaluationStatus::kOk) << again.message;
+  EXPECT_EQ(again.metrics.at("specimen_from_cache"), 1.0);
+  EXPECT_EQ(again.metrics.at("rut"), m.at("rut"));
+  EXPECT_EQ(again.metrics.at("rut_unstabilized"), m.at("rut_unstabilized"));
+  std::filesystem::remove_all(cache);
+}
+
+}  // namespace
+}  // namespace interlock

@@ -1,0 +1,142 @@
+// Changing a world between runs: per-body inertia scaling, adding bodies without losing the
+// contact history, and run-wide settings changed mid-run.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/error.h"
+#include "engine/world.h"
+
+namespace interlock {
+namespace {
+
+World Empty(double gravity = -9.81) {
+  WorldOptions o;
+  o.threads = 1;
+  o.gravity = {0.0, 0.0, gravity};
+  Domain d;
+  d.lower = {0.0, 0.0, 0.0};
+  d.upper = {1.0, 1.0, 1.0};
+  World w(o, d);
+  Material m;
+  m.contact.normal_stiffness = 1e5;
+  m.contact.shear_stiffness = 5e4;
+  m.contact.friction = 0.5;
+  w.AddMaterial(m);
+  return w;
+}
+
+TEST(WorldEdit, InertiaScaleSlowsAFallButKeepsTheWeight) {
+  World w = Empty();
+  SphereSpec a;
+  a.position = {0.3, 0.5, 0.5};
+  a.radius = 0.01;
+  w.AddSphere(a);
+  SphereSpec b = a;
+  b.position = {0.7, 0.5, 0.5};
+  b.inertia_scale = 4.0;
+  w.AddSphere(b);
+  w.Run(1000);
+  const double t = w.time();
+  const double fall_a = 0.5 - w.bodies().position[w.IndexOf(0)].z;
+  const double fall_b = 0.5 - w.bodies().position[w.IndexOf(1)].z;
+  EXPECT_NEAR(fall_a, 0.5 * 9.81 * t * t, 1e-9);
+  // Weight m·g over inertial mass 4m: a quarter of the acceleration.
+  EXPECT_NEAR(fall_b, 0.25 * fall_a, 1e-9);
+  EXPECT_EQ(w.bodies().mass[w.IndexOf(1)], w.bodies().mass[w.IndexOf(0)]);
+}
+
+TEST(WorldEdit, InertiaScaleRaisesTheCriticalTimeStep) {
+  World w = Empty();
+  SphereSpec a;
+  a.position = {0.5, 0.5, 0.5};
+  a.radius = 0.01;
+  w.AddSphere(a);
+  w.Prepare();
+  const double plain = w.critical_time_step();
+  World s = Empty();
+  a.inertia_scale = 9.0;
+  s.AddSphere(a);
+  s.Prepare();
+  EXPECT_NEAR(s.critical_time_step() / plain, 3.0, 1e-12);
+}
+
+TEST(WorldEdit, BadInertiaScaleIsAnInputError) {
+  World w = Empty();
+  SphereSpec a;
+  a.position = {0.5, 0.5, 0.5};
+  a.inertia_scale = 0.0;
+  w.AddSphere(a);
+  EXPECT_THROW(w.Prepare(), InputError);
+}
+
+TEST(WorldEdit, AddingABodyKeepsTheShearHistoryOfExistingContacts) {
+  // A sphere resting on a plane wall and pushed sideways builds a shear force; a sphere added
+  // far away must not reset it (two identical worlds, one with the addition, stay identical).
+  // The sphere is squeezed between a floor and a ceiling (no gravity), so that the two friction
+  // forces' torques cancel and it cannot roll.
+  auto make = [] {
+    World w = Empty(0.0);
+    WallSpec floor;
+    floor.contact.normal_stiffness = 1e5;
+    floor.contact.shear_stiffness = 5e4;
+    floor.contact.friction = 0.5;
+    floor.contact.normal_damping = 0.5;
+    WallSpec ceiling = floor;
+    ceiling.point = {0.0, 0.0, 0.02 - 2e-5};
+    ceiling.normal = {0.0, 0.0, -1.0};
+    w.AddWall(floor);
+    w.AddWall(ceiling);
+    SphereSpec s;
+    s.radius = 0.01;
+    s.mass = 0.1;
+    s.position = {0.5, 0.5, 0.01 - 1e-5};  // 1e-5 m into each wall: 1 N on each
+    w.AddSphere(s);
+    // Pushed sideways by 0.1 N, below μ·N = 1 N: both contacts stick and their shear springs
+    // stretch by about F / (2 ks) = 1e-6 m.
+    w.SetAppliedForce(0, {0.1, 0.0, 0.0});
+    return w;
+  };
+  World plain = make(), edited = make();
+  plain.Run(500);
+  edited.Run(500);
+  SphereSpec far;
+  far.position = {0.1, 0.1, 0.01 - 1e-5};  // between the walls too, far from the first
+  far.radius = 0.01;
+  far.mass = 0.1;  // the same critical time step as before
+  edited.AddSphere(far);
+  ASSERT_TRUE(plain.Run(500).ok());
+  ASSERT_TRUE(edited.Run(500).ok());
+  ASSERT_EQ(plain.time_step(), edited.time_step());
+  const Vec3 p = plain.bodies().position[plain.IndexOf(0)];
+  const Vec3 q = edited.bodies().position[edited.IndexOf(0)];
+  EXPECT_GT(p.x - 0.5, 0.5e-6);  // the shear springs are stretched ...
+  EXPECT_LT(p.x - 0.5, 4e-6);    // ... and hold (no slip)
+  // A lost history would restart the spring at zero and shift the sphere by another F/ks.
+  EXPECT_EQ(p.x, q.x);
+  EXPECT_EQ(p.z, q.z);
+}
+
+TEST(WorldEdit, LocalDampingAndThreadsChangeBetweenRuns) {
+  World w = Empty();
+  SphereSpec a;
+  a.position = {0.5, 0.5, 0.5};
+  a.radius = 0.01;
+  w.AddSphere(a);
+  w.SetLocalDamping(0.5);
+  w.Run(100);
+  const double damped = w.bodies().velocity[0].z;
+  World u = Empty();
+  u.AddSphere(a);
+  u.Run(100);
+  // Local damping halves the unbalanced force of a falling sphere: about half the speed (the
+  // first half step, from rest, has no velocity sign to damp against).
+  EXPECT_NEAR(damped / u.bodies().velocity[0].z, 0.5, 0.02);
+  EXPECT_THROW(w.SetLocalDamping(1.0), InputError);
+  w.SetThreads(2);
+  EXPECT_NO_THROW(w.Run(10));
+  EXPECT_EQ(w.thread_count(), 2);
+}
+
+}  // namespace
+}  // namespace interlock
