@@ -54,6 +54,15 @@ struct ClumpShape {
 };
 
 // Where and how a clump is placed (World::AddClump).
+// Bits of Clumps::free_dofs.
+enum ClumpDof : std::uint8_t {
+  kClumpMoveX = 1,
+  kClumpMoveY = 2,
+  kClumpMoveZ = 4,
+  kClumpRotate = 8,
+  kAllDofs = 15,
+};
+
 struct ClumpSpec {
   ClumpShapeId shape = 0;
   double scale = 1.0;        // lengths × scale (mass × scale³, inertia × scale⁵)
@@ -98,6 +107,10 @@ struct Clumps {
   std::vector<ClumpShapeId> shape;
   std::vector<double> scale;
   std::vector<Vec3> applied_force;  // [N]
+  // Degrees of freedom the clump may move in (ClumpDof bits; kAllDofs = a free rigid body). A
+  // locked translation component or the rotation is held at zero velocity every step — an ideal
+  // guide, as the rod of a plate-load jack; the guide's reaction is not booked in the ledger.
+  std::vector<std::uint8_t> free_dofs;
 
   std::size_t size() const { return position.size(); }
 };

@@ -16,7 +16,7 @@ namespace interlock {
 namespace {
 
 constexpr char kMagic[8] = {'I', 'L', 'S', 'N', 'A', 'P', '\0', '\0'};
-constexpr std::uint32_t kVersion = 5;  // 3: parallel bonds; 4: clumps; 5: inertia_scale
+constexpr std::uint32_t kVersion = 5;  // 3: parallel bonds; 4: clumps; 5: inertia_scale, clump free_dofs
 
 class Writer {
  public:
@@ -154,6 +154,7 @@ void Fields(IO& io, ModelT& model, StateT& state) {
   io.Field(c.shape);
   io.Field(c.scale);
   io.Field(c.applied_force);
+  io.Field(c.free_dofs);
   io.Field(state.walls);
   io.Field(state.pairs.first);
   io.Field(state.pairs.second);
@@ -392,6 +393,7 @@ void CheckConsistent(const Model& model, const State& state, Reader& r) {
       c.principal_inertia.size() == clumps && c.mass.size() == clumps &&
       c.true_inertia.size() == clumps && c.momentum_pending.size() == clumps &&
       c.shape.size() == clumps && c.scale.size() == clumps && c.applied_force.size() == clumps &&
+      c.free_dofs.size() == clumps &&
       c.first_pebble.size() == (clumps ? clumps + 1 : 0) &&
       c.pebble_offset.size() == c.pebble_slot.size() &&
       c.pebble_image.size() == c.pebble_slot.size() &&

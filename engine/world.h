@@ -124,6 +124,9 @@ class World {
   void SetClumpVelocity(ClumpId clump, const Vec3& velocity);
   void SetClumpAngularVelocity(ClumpId clump, const Vec3& angular_velocity);
   void SetClumpAppliedForce(ClumpId clump, const Vec3& force);
+  // Which degrees of freedom the clump keeps (ClumpDof bits; e.g. kClumpMoveZ alone: a guided
+  // plate that only moves vertically). InputError for bits beyond kAllDofs.
+  void SetClumpFreeDofs(ClumpId clump, std::uint8_t dofs);
   // Moves a clump (centre of mass and principal-frame orientation) at rest there: e.g. a
   // loading plate lifted above the surface between cycles. Its contacts are re-found.
   void SetClumpPose(ClumpId clump, const Vec3& center_of_mass, const Quat& orientation);

@@ -68,6 +68,7 @@ ClumpId World::AddClump(const ClumpSpec& spec) {
   c.shape.push_back(spec.shape);
   c.scale.push_back(s);
   c.applied_force.push_back({});
+  c.free_dofs.push_back(kAllDofs);
   if (c.first_pebble.empty()) c.first_pebble.push_back(0);
   for (std::size_t k = 0; k < shape.pebbles.size(); ++k) {
     const Vec3 offset = s * shape.body_offsets[k];
@@ -110,6 +111,25 @@ void World::SetClumpAngularVelocity(ClumpId clump, const Vec3& angular_velocity)
   state_.clumps.angular_velocity.at(clump) = angular_velocity;
   state_.clumps.momentum_pending.at(clump) = 1;
   prepared_ = false;
+}
+
+void World::SetClumpFreeDofs(ClumpId clump, std::uint8_t dofs) {
+  if (dofs > kAllDofs) {
+    throw InputError("clump " + std::to_string(clump) + " free_dofs", std::to_string(dofs),
+                     "must combine kClumpMoveX/Y/Z and kClumpRotate (0 .. 15)");
+  }
+  Clumps& c = state_.clumps;
+  c.free_dofs.at(clump) = dofs;
+  // The locked motion stops now, not after the next step's first drift.
+  if (!(dofs & kClumpMoveX)) c.velocity[clump].x = 0.0;
+  if (!(dofs & kClumpMoveY)) c.velocity[clump].y = 0.0;
+  if (!(dofs & kClumpMoveZ)) c.velocity[clump].z = 0.0;
+  if (!(dofs & kClumpRotate)) {
+    c.angular_momentum[clump] = Vec3{};
+    c.angular_velocity[clump] = Vec3{};
+    c.momentum_pending[clump] = 0;
+  }
+  prepared_ = false;  // the pebbles' velocities follow at the next Prepare
 }
 
 void World::SetClumpAppliedForce(ClumpId clump, const Vec3& force) {
@@ -303,6 +323,13 @@ double World::ClumpIntegrate(std::uint32_t& bad_clump, bool run_on) {
     c.torque[k] = tq;
     c.velocity[k] += (half_dt * c.inv_mass[k]) * f;
     c.angular_momentum[k] += half_dt * tq;
+    const std::uint8_t dofs = c.free_dofs[k];
+    if (dofs != kAllDofs) {  // a guided clump
+      if (!(dofs & kClumpMoveX)) c.velocity[k].x = 0.0;
+      if (!(dofs & kClumpMoveY)) c.velocity[k].y = 0.0;
+      if (!(dofs & kClumpMoveZ)) c.velocity[k].z = 0.0;
+      if (!(dofs & kClumpRotate)) c.angular_momentum[k] = Vec3{};
+    }
     const Vec3 inertia = c.principal_inertia[k];
     const Vec3 pi = rotation.TransposeTimes(c.angular_momentum[k]);
     const Vec3 w = rotation * Vec3{pi.x / inertia.x, pi.y / inertia.y, pi.z / inertia.z};

@@ -100,6 +100,7 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
   plate_spec.position = {cx, cy, d.upper.z - 2.0 * options.plate_pebble_radius};
   const ClumpId plate = world.AddClump(plate_spec);
   const Quat flat = world.clumps().orientation[plate];
+  if (options.guided) world.SetClumpFreeDofs(plate, kClumpMoveZ);
   world.Prepare();
   const std::int64_t step0 = world.step_count();
   const double t0 = world.time();
@@ -108,7 +109,8 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
   double first_contact = std::nan("");
   std::set<int> snapshots(options.snapshot_cycles.begin(), options.snapshot_cycles.end());
   for (int cycle = 1; cycle <= options.cycles; ++cycle) {
-    const double surface = HighestTopUnder(world, kAggregateGroup, cx, cy, plate_radius);
+    const double surface =
+        HighestTopUnder(world, kAggregateGroup | kGeogridGroup, cx, cy, plate_radius);
     const double gap = cycle == 1 ? options.first_drop_height : options.redrop_gap;
     world.SetClumpPose(plate, {cx, cy, surface + gap + options.plate_pebble_radius}, flat);
     world.Prepare();
@@ -146,9 +148,27 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
           world.clumps().position[plate].z);
       break;
     }
-    r.duration = world.time() - cycle_start;
     r.plate_height = world.clumps().position[plate].z;
     r.rut = first_contact - r.plate_height;
+    // Unloading: the plate is raised at unload_speed, its weight carried, until it touches
+    // nothing. Lifting it off in one step would release the layer's elastic energy at once and
+    // shoot the top particles out at metres per second (a fine sphere under a 5 kN contact at
+    // kn = 2e7 N/m leaves at about 17 m/s).
+    world.SetClumpAppliedForce(plate, Vec3{0.0, 0.0, result.plate_mass * kGravity});
+    const double unload_start = world.time();
+    while (world.time() - unload_start < options.max_cycle_time) {
+      world.SetClumpVelocity(plate, Vec3{0.0, 0.0, options.unload_speed});
+      const RunStatus status = world.Step();
+      if (!status.ok()) {
+        result.ok = false;
+        result.message = fmt::format("cycle {} (unloading): {}", cycle, status.message);
+        break;
+      }
+      if (world.clumps().contact_force[plate].z <= 0.0) break;
+    }
+    world.SetClumpAppliedForce(plate, Vec3{});
+    if (!result.ok) break;
+    r.duration = world.time() - cycle_start;
     r.porosity_profile =
         PorosityProfile(world, kAggregateGroup, 0.0, specimen.surface_height, options.porosity_slice);
     if (has_geogrid) {

@@ -8,12 +8,19 @@
 //   1. the plate is put flat, at rest, centred on the box, its lowest point `redrop_gap` above the
 //      highest aggregate particle under its footprint (cycle 1: first_drop_height above it);
 //   2. it falls under gravity onto the layer (no local damping: a dynamic test);
-//   3. the cycle ends at the first step whose total plate contact force (vertical component)
+//   3. the loading ends at the first step whose total plate contact force (vertical component)
 //      reaches stop_force — the test is driven by force (40 kN over a 300 mm plate is 566 kPa,
 //      the pressure reported; the thesis's 556 kPa is a slip). The plate centre height then is
-//      the cycle's reading; the rut is its drop below the height at first contact (cycle 1).
-// The plate is a rigid clump free in every degree of freedom while it falls (it may tilt and
-// slide); it is put back flat and centred at each drop.
+//      the cycle's reading; the rut is its drop below the height at first contact (cycle 1);
+//   4. the plate is raised at unload_speed until it touches nothing (the thesis lifts it at
+//      once; doing so releases the layer's elastic energy in one step and launches the top
+//      particles), then put back for the next drop.
+// The plate is a rigid clump, by default guided: it moves only vertically, as the loading plate
+// of a plate-load test under its jack. The thesis's clump was free; a free plate on a layer that
+// heaves round its rim lands tilted on the heave, its centre height then reads the tilt rather
+// than the rut (the curve went down as well as up), and its edge digs in until the run stops on
+// an overlap — `guided = false` gives that free clump. It is put back flat and centred at each
+// drop either way.
 //
 // Recorded per cycle: plate centre height and rut, peak plate contact force, the porosity
 // profile in slabs through the depth (and the slabs just above and below the geogrid), geogrid
@@ -42,6 +49,8 @@ struct PlateTestOptions {
   double redrop_gap = 0.5e-3;      // gap at every later release [m]
   double max_cycle_time = 0.5;     // simulated time a cycle may take [s]
   double porosity_slice = 0.025;   // slab thickness of the porosity profile [m]
+  bool guided = true;              // the plate moves only along z (false: a free clump)
+  double unload_speed = 0.05;      // the plate is raised at this speed until free [m/s]
   std::vector<int> snapshot_cycles;  // save a World snapshot after these cycles ...
   std::string snapshot_dir;          // ... into this directory
 

@@ -135,6 +135,8 @@ CyclicOptions Read(const nlohmann::json& p, const std::string& pointer,
   l.redrop_gap = r.Number("redrop_gap", l.redrop_gap, 0.0, 1.0);
   l.max_cycle_time = r.Positive("max_cycle_time", l.max_cycle_time, 100.0);
   l.porosity_slice = r.Positive("porosity_slice", l.porosity_slice, 10.0);
+  l.guided = r.Boolean("guided_plate", l.guided);
+  l.unload_speed = r.Positive("unload_speed", l.unload_speed, 100.0);
   if (r.Has("snapshot_cycles")) {
     const nlohmann::json& list = p.at("snapshot_cycles");
     if (!list.is_array()) {
@@ -327,11 +329,14 @@ TestOutcome CyclicPlateTest::Run(const nlohmann::json& parameters, std::uint64_t
     TimeSeries force = Series("peak_force_vs_cycle", "cycle", "peak plate force [N]");
     TimeSeries at_grid = Series("porosity_at_geogrid_vs_cycle", "cycle", "porosity above geogrid [-]");
     TimeSeries tension = Series("bond_max_tension_vs_cycle", "cycle", "largest bond tension [N]");
+    TimeSeries duration = Series("cycle_duration", "cycle", "simulated time of the cycle [s]");
     for (const cy::CycleRecord& r : t.cycles) {
       rut.x.push_back(r.cycle);
       rut.y.push_back(r.rut);
       force.x.push_back(r.cycle);
       force.y.push_back(r.peak_force);
+      duration.x.push_back(r.cycle);
+      duration.y.push_back(r.duration);
       if (sp.geogrid_spheres > 0) {
         at_grid.x.push_back(r.cycle);
         at_grid.y.push_back(r.porosity_above_geogrid);
@@ -341,6 +346,7 @@ TestOutcome CyclicPlateTest::Run(const nlohmann::json& parameters, std::uint64_t
     }
     out.series.push_back(rut);
     out.series.push_back(force);
+    out.series.push_back(duration);
     if (!t.cycles.empty()) {
       for (const auto& [which, record] :
            {std::pair{"first", &t.cycles.front()}, std::pair{"last", &t.cycles.back()}}) {

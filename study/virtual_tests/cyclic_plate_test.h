@@ -29,6 +29,8 @@
 //   max_compaction_time (3), time_step_safety (0.3)
 // Loading: cycles (500), plate_diameter (0.3), plate_weight (5e4), stop_force (4e4),
 //   first_drop_height (Dmax), redrop_gap (5e-4), max_cycle_time (0.5), porosity_slice (0.025),
+//   guided_plate (true: the plate moves only vertically; false: the thesis's free clump),
+//   unload_speed (0.05: the plate is raised at this speed after each loading until free),
 //   snapshot_cycles ([]: World snapshots after these cycles, in specimen_cache/snapshots-…)
 // Rut fits: fit_first_cycle (1), extrapolate_to (500)
 // Run: specimen_cache ("": none; a study sets DIR/specimens), threads (1)

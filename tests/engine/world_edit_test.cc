@@ -140,3 +140,31 @@ TEST(WorldEdit, LocalDampingAndThreadsChangeBetweenRuns) {
 
 }  // namespace
 }  // namespace interlock
+
+namespace interlock {
+namespace {
+
+TEST(WorldEdit, AGuidedClumpMovesOnlyAlongItsFreeAxis) {
+  World w = Empty();
+  ClumpShapeSpec shape;
+  shape.name = "dumbbell";
+  shape.pebbles = {{{-0.01, 0.0, 0.0}, 0.012}, {{0.01, 0.0, 0.0}, 0.012}};
+  ClumpSpec spec;
+  spec.shape = w.AddClumpShape(shape);
+  spec.position = {0.5, 0.5, 0.5};
+  spec.velocity = {1.0, 0.5, 0.0};
+  spec.angular_velocity = {0.0, 3.0, 1.0};
+  const ClumpId c = w.AddClump(spec);
+  w.SetClumpFreeDofs(c, kClumpMoveZ);
+  const Vec3 start = w.clumps().position[c];  // the centre of mass (voxel-integrated)
+  ASSERT_TRUE(w.Run(200).ok());
+  const double t = w.time();
+  EXPECT_NEAR(w.clumps().position[c].x, start.x, 1e-12);
+  EXPECT_NEAR(w.clumps().position[c].y, start.y, 1e-12);
+  EXPECT_NEAR(w.clumps().position[c].z, start.z - 0.5 * 9.81 * t * t, 1e-9);
+  EXPECT_EQ(Norm(w.clumps().angular_velocity[c]), 0.0);
+  EXPECT_THROW(w.SetClumpFreeDofs(c, 16), InputError);
+}
+
+}  // namespace
+}  // namespace interlock
