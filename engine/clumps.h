@@ -53,7 +53,6 @@ struct ClumpShape {
   std::vector<Vec3> body_offsets;    // pebble centres relative to the COM, principal frame [m]
 };
 
-// Where and how a clump is placed (World::AddClump).
 // Bits of Clumps::free_dofs.
 enum ClumpDof : std::uint8_t {
   kClumpMoveX = 1,
@@ -63,6 +62,7 @@ enum ClumpDof : std::uint8_t {
   kAllDofs = 15,
 };
 
+// Where and how a clump is placed (World::AddClump).
 struct ClumpSpec {
   ClumpShapeId shape = 0;
   double scale = 1.0;        // lengths × scale (mass × scale³, inertia × scale⁵)

@@ -103,8 +103,15 @@ std::vector<BodyId> World::PebblesOf(ClumpId clump) const {
 ClumpId World::ClumpOf(BodyId body) const { return state_.bodies.clump[IndexOf(body)]; }
 
 void World::SetClumpVelocity(ClumpId clump, const Vec3& velocity) {
-  state_.clumps.velocity.at(clump) = velocity;
-  prepared_ = false;  // the pebbles' velocities follow at the next Prepare
+  // The pebbles follow at once: a caller that drives a clump step by step (a plate raised at a
+  // set speed) must not pay for a whole Prepare() at every step.
+  Clumps& c = state_.clumps;
+  c.velocity.at(clump) = velocity;
+  Bodies& b = state_.bodies;
+  for (std::uint32_t p = c.first_pebble[clump]; p < c.first_pebble[clump + 1]; ++p) {
+    const Vec3 arm = Rotate(c.orientation[clump], c.pebble_offset[p]);
+    b.velocity[c.pebble_slot[p]] = velocity + Cross(c.angular_velocity[clump], arm);
+  }
 }
 
 void World::SetClumpAngularVelocity(ClumpId clump, const Vec3& angular_velocity) {

@@ -4,17 +4,13 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <numeric>
-#include <random>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/format.h"
-#include "study/clumps/builtin_templates.h"
+#include "study/clumps/clump_template.h"
 #include "study/cyclic/layer_metrics.h"
 #include "study/cyclic/specimen_file.h"
 #include "study/geogrid/install_geogrid.h"
@@ -122,16 +118,6 @@ double Settle(World& world, std::uint32_t mask, double speed, double max_time,
     if (world.time() - start >= kMinSettleTime && rms < speed) break;
   }
   const double fastest = MaxSpeed(world, mask);
-  if (log && std::getenv("INTERLOCK_DEBUG_SETTLE")) {
-    const Bodies& b = world.bodies();
-    for (std::size_t i = 0; i < b.size(); ++i) {
-      if ((b.groups[i] & mask) && Norm(b.velocity[i]) > 5.0 * speed) {
-        log(fmt::format("  moving: slot {} group {} r {:.4g} pos ({:.4f} {:.4f} {:.4f}) v ({:.3g} {:.3g} {:.3g}) clump {}",
-                        i, b.groups[i], b.radius[i], b.position[i].x, b.position[i].y, b.position[i].z,
-                        b.velocity[i].x, b.velocity[i].y, b.velocity[i].z, b.clump[i]));
-      }
-    }
-  }
   if (log) {
     log(fmt::format("[prepare]   {}: {:.3f} s simulated, rms speed {:.3g} m/s, fastest {:.3g} m/s{}",
                     stage, world.time() - start, rms, fastest,
