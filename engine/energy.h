@@ -15,6 +15,7 @@ struct EnergyLedger {
   double dashpot_dissipated = 0.0;    // viscous dashpots
   double damping_dissipated = 0.0;    // local non-viscous damping
   double bond_break_released = 0.0;   // elastic energy a parallel bond held when it broke
+  double bond_plastic_dissipated = 0.0;  // plastic bending of parallel bonds past their yield
 };
 
 struct EnergyReport {
@@ -28,7 +29,7 @@ struct EnergyReport {
   double Kinetic() const { return kinetic_translational + kinetic_rotational; }
   double Dissipated() const {
     return flows.friction_dissipated + flows.dashpot_dissipated + flows.damping_dissipated +
-           flows.bond_break_released;
+           flows.bond_break_released + flows.bond_plastic_dissipated;
   }
   // Constant for an exact integrator; its drift measures the integration error.
   double Total() const {

@@ -16,6 +16,17 @@
 // strength or τ̄ the shear strength; a broken bond carries nothing and the pair falls back to
 // its linear contact alone.
 //
+// Optionally the bending moment yields instead of growing without bound: with a bending yield
+// stress σ̄y, |M̄b| is capped at the full plastic moment of the disc's section,
+//
+//   M̄p = σ̄y·Z̄p,  Z̄p = 4R̄³/3   (plastic section modulus of a solid circle; Gere & Goodno 2009,
+//                                 "Mechanics of Materials", §6.10)
+//
+// and the rotation beyond it is plastic (elastic–perfectly-plastic hinge, like Coulomb slip for
+// the shear spring; the work M̄p·Δθp is booked as plastic dissipation). A ductile member — a
+// polymer rib — bends past yield and keeps its axial strength, which the brittle P&C criterion
+// with β̄ = 1 cannot represent: it breaks the bond at the first-yield moment σ̄c·Ī/R̄.
+//
 // Bonds live in their own list (not the neighbour list): they are few, permanent until they
 // break, and must survive every neighbour rebuild and spatial sort, so they are keyed by body id
 // and their slots are refreshed at each rebuild.
@@ -44,6 +55,8 @@ struct BondProperties {
   double tensile_strength = std::numeric_limits<double>::infinity();  // σ̄c [Pa]; > 0
   double shear_strength = std::numeric_limits<double>::infinity();    // τ̄c (cohesion) [Pa]; > 0
   double moment_contribution = 1.0;  // β̄ in [0, 1]
+  // σ̄y [Pa]; > 0: |M̄b| ≤ σ̄y·4R̄³/3 (plastic bending). Infinity (default): elastic bending.
+  double bending_yield_stress = std::numeric_limits<double>::infinity();
 };
 
 // Cross-section of one bond (from its radius), and the stiffnesses that act on it.
@@ -121,7 +134,13 @@ struct BondCoefficients {
   double tensile_strength = 0.0;
   double shear_strength = 0.0;
   double moment_contribution = 1.0;
+  double bending_yield_stress = std::numeric_limits<double>::infinity();
 };
+
+// The full plastic bending moment of a bond disc of radius R̄ (see the file comment).
+inline double PlasticBendingMoment(double yield_stress, double radius) {
+  return yield_stress * (4.0 / 3.0) * radius * radius * radius;
+}
 
 // The largest normal and shear stresses on the bond disc (P&C 2004 eqs. 12-13).
 inline void BondStresses(const BondCoefficients& c, const BondSection& s, double normal_force,

@@ -16,7 +16,11 @@ namespace interlock {
 namespace {
 
 constexpr char kMagic[8] = {'I', 'L', 'S', 'N', 'A', 'P', '\0', '\0'};
-constexpr std::uint32_t kVersion = 5;  // 3: parallel bonds; 4: clumps; 5: inertia_scale, clump free_dofs
+// 3: parallel bonds; 4: clumps; 5: inertia_scale, clump free_dofs; 6: bond bending yield and its
+// dissipation; 7: inert material pairs. Versions 5 and 6 are still read (the new fields take
+// their defaults), so that specimens prepared before stay usable.
+constexpr std::uint32_t kVersion = 7;
+constexpr std::uint32_t kOldestReadable = 5;
 
 class Writer {
  public:
@@ -110,6 +114,7 @@ void Fields(IO& io, ModelT& model, StateT& state) {
   io.Field(o.max_step_travel_ratio);
   io.Materials(model.materials);
   io.PairProperties(model.pair_properties);
+  if (io.version >= 7) io.Field(model.inert_pairs);
   io.Walls(model.walls);
   io.BondTypes(model.bond_types);
   io.ClumpShapes(model.clump_shapes);
@@ -188,7 +193,14 @@ void Fields(IO& io, ModelT& model, StateT& state) {
   io.Field(state.time);
   io.Field(state.step);
   io.Field(state.next_id);
-  io.Field(state.energy);
+  auto& e = state.energy;
+  io.Field(e.wall_work);
+  io.Field(e.applied_work);
+  io.Field(e.friction_dissipated);
+  io.Field(e.dashpot_dissipated);
+  io.Field(e.damping_dissipated);
+  io.Field(e.bond_break_released);
+  if (io.version >= 6) io.Field(e.bond_plastic_dissipated);
 }
 
 // Structs with padding (enums, bools) are written field by field so that the file holds no
@@ -245,6 +257,7 @@ void BondTypeFields(IO& io, BondT& p) {
   io.Field(p.tensile_strength);
   io.Field(p.shear_strength);
   io.Field(p.moment_contribution);
+  if (io.version >= 6) io.Field(p.bending_yield_stress);
 }
 
 template <typename IO, typename ShapeT>
@@ -261,6 +274,7 @@ void ClumpShapeFields(IO& io, ShapeT& s) {
 
 struct SaveIO {
   Writer& w;
+  std::uint32_t version = kVersion;
   template <typename T>
   void Field(const T& v) {
     w.Put(v);
@@ -298,6 +312,7 @@ struct SaveIO {
 
 struct LoadIO {
   Reader& r;
+  std::uint32_t version = kVersion;  // of the file being read
   template <typename T>
   void Field(T& v) {
     r.Get(v);
@@ -463,10 +478,13 @@ World World::LoadSnapshot(const std::string& path) {
   if (!in || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0) r.Fail("wrong magic number");
   std::uint32_t version = 0;
   r.Get(version);
-  if (version != kVersion) r.Fail("format version " + std::to_string(version));
+  if (version < kOldestReadable || version > kVersion) {
+    r.Fail("format version " + std::to_string(version) + " (this build reads " +
+           std::to_string(kOldestReadable) + " to " + std::to_string(kVersion) + ")");
+  }
   Model model;
   State state;
-  LoadIO io{r};
+  LoadIO io{r, version};
   Fields(io, model, state);
   CheckConsistent(model, state, r);
   World world(model.options, state.domain);

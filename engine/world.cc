@@ -66,6 +66,17 @@ void World::SetPairProperties(MaterialId a, MaterialId b, const ContactPropertie
   prepared_ = false;
 }
 
+void World::SetPairInteraction(MaterialId a, MaterialId b, bool interact) {
+  std::vector<std::uint32_t>& inert = model_.inert_pairs;
+  const std::uint32_t key = PairKey(a, b);
+  const auto at = std::lower_bound(inert.begin(), inert.end(), key);
+  const bool listed = at != inert.end() && *at == key;
+  if (!interact && !listed) inert.insert(at, key);
+  if (interact && listed) inert.erase(at);
+  prepared_ = false;
+  state_.lists_valid = false;  // the pairs change: rebuild (contact history is not carried)
+}
+
 BodyId World::AddSphere(const SphereSpec& sphere) {
   Bodies& b = state_.bodies;
   const BodyId id = state_.next_id++;
@@ -125,6 +136,7 @@ WallId World::AddWall(const WallSpec& wall) {
 void World::ResolveContactTables() {
   const std::size_t m = model_.materials.size();
   pair_table_.assign(m * m, LinearCoefficients{});
+  pair_interacts_.assign(m * m, 1);
   for (std::size_t a = 0; a < m; ++a) {
     for (std::size_t b = 0; b < m; ++b) {
       const auto found = model_.pair_properties.find(PairKey(static_cast<MaterialId>(a),
@@ -147,6 +159,10 @@ void World::ResolveContactTables() {
       }
       p.Validate(where);
       pair_table_[a * m + b] = LinearCoefficients::From(p);
+      const std::uint32_t key = PairKey(static_cast<MaterialId>(a), static_cast<MaterialId>(b));
+      if (std::binary_search(model_.inert_pairs.begin(), model_.inert_pairs.end(), key)) {
+        pair_interacts_[a * m + b] = 0;
+      }
     }
   }
   wall_table_.clear();

@@ -64,6 +64,8 @@ struct Model {
   std::vector<Material> materials;
   // Explicit properties for a pair of materials, keyed by a*65536+b with a <= b.
   std::unordered_map<std::uint32_t, ContactProperties> pair_properties;
+  // Pairs of materials (same keys, sorted) whose bodies never touch: left out of the lists.
+  std::vector<std::uint32_t> inert_pairs;
   std::vector<WallSpec> walls;
   std::vector<BondProperties> bond_types;
   std::vector<ClumpShape> clump_shapes;
@@ -94,6 +96,11 @@ class World {
   // --- building a scene ---
   MaterialId AddMaterial(const Material& material);
   void SetPairProperties(MaterialId a, MaterialId b, const ContactProperties& properties);
+  // Whether bodies of materials a and b touch (default: they do). With false their pairs are
+  // left out of the neighbour list at the next rebuild (forced now): they pass through each
+  // other and exchange no force — e.g. to make a reinforcement inert and see what its presence
+  // alone did to a packing.
+  void SetPairInteraction(MaterialId a, MaterialId b, bool interact);
   BodyId AddSphere(const SphereSpec& sphere);
   WallId AddWall(const WallSpec& wall);
 
@@ -205,7 +212,8 @@ class World {
   // and the per-step passes over clumps (run after the per-sphere passes).
   void ResolveClumpMasses();
   void RefreshClumps(const std::vector<std::uint32_t>& new_slot_of_old);
-  void DropPairsWithinClumps();
+  // Drops the pairs that never make a contact: pebbles of one clump, inert material pairs.
+  void DropExcludedPairs();
   double ClumpPredict();  // returns the largest squared pebble displacement since the rebuild
   // Returns, when run_on, the largest squared pebble displacement after the next predict.
   template <bool kTrackEnergy>
@@ -234,6 +242,7 @@ class World {
   double critical_dt_ = 0.0;
   double skin_ = 0.0;
   std::vector<LinearCoefficients> pair_table_;  // materials² entries
+  std::vector<std::uint8_t> pair_interacts_;    // materials² entries: 0 for inert pairs
   std::vector<LinearCoefficients> wall_table_;  // one per wall
   std::vector<BondCoefficients> bond_table_;    // one per bond type
   NeighborSearch search_;

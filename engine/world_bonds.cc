@@ -44,6 +44,8 @@ BondTypeId World::AddBondType(const BondProperties& p) {
         "must be positive [Pa] (infinity for an unbreakable bond)");
   check(p.moment_contribution >= 0.0 && p.moment_contribution <= 1.0, "moment_contribution",
         p.moment_contribution, "must be in [0, 1]");
+  check(p.bending_yield_stress > 0.0, "bending_yield_stress", p.bending_yield_stress,
+        "must be positive [Pa] (infinity for elastic bending)");
   if (model_.bond_types.size() >= 65535) {
     throw InputError("bond types", std::to_string(model_.bond_types.size()), "at most 65535");
   }
@@ -158,6 +160,7 @@ void World::ResolveBondTable() {
     c.tensile_strength = p.tensile_strength;
     c.shear_strength = p.shear_strength;
     c.moment_contribution = p.moment_contribution;
+    c.bending_yield_stress = p.bending_yield_stress;
     bond_table_.push_back(c);
   }
 }

@@ -219,13 +219,14 @@ void World::RefreshClumps(const std::vector<std::uint32_t>& new_slot_of_old) {
   }
 }
 
-void World::DropPairsWithinClumps() {
+void World::DropExcludedPairs() {
   PairList& p = state_.pairs;
   const std::vector<std::uint32_t>& clump = state_.bodies.clump;
   std::size_t kept = 0;
   for (std::size_t k = 0; k < p.size(); ++k) {
     const std::uint32_t a = clump[p.first[k]];
     if (a != kNotInClump && a == clump[p.second[k]]) continue;
+    if (!pair_interacts_[p.coefficients[k]]) continue;
     p.first[kept] = p.first[k];
     p.second[kept] = p.second[k];
     p.image[kept] = p.image[k];

@@ -29,13 +29,13 @@ void World::RebuildLists() {
   std::swap(old_wall_pairs, state_.wall_pairs);
   if (!state_.clumps.position.empty()) RefreshClumps(new_slot_of_old);
   search_.BuildPairs(b.position, b.radius, state_.domain, state_.pairs);
-  if (!state_.clumps.position.empty()) DropPairsWithinClumps();
   const std::size_t m = model_.materials.size();
   PairList& pairs = state_.pairs;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     pairs.coefficients[k] =
         static_cast<std::uint32_t>(b.material[pairs.first[k]] * m + b.material[pairs.second[k]]);
   }
+  if (!state_.clumps.position.empty() || !model_.inert_pairs.empty()) DropExcludedPairs();
   BuildWallPairs();
   if (state_.lists_valid) TransferHistory(old_pairs, old_wall_pairs, new_slot_of_old);
 

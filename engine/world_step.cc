@@ -294,8 +294,8 @@ void World::BondStage() {
   const double break_time = state_.time + dt_;
   const int threads = threads_;
   const BondCoefficients* table = bond_table_.data();
-  double released = 0.0;
-#pragma omp parallel num_threads(threads) reduction(+ : released)
+  double released = 0.0, plastic = 0.0;
+#pragma omp parallel num_threads(threads) reduction(+ : released, plastic)
   {
     const int t = omp_get_thread_num();
     Vec3* force = t == 0 ? b.force.data() : force_buffers_[t - 1].data();
@@ -332,7 +332,18 @@ void World::BondStage() {
       fs += (c.shear_stiffness * sec.area) * ds;
       double mt = bl.twist_moment[k] + c.shear_stiffness * sec.polar * dtheta_t;
       Vec3 mb = bl.bending_moment[k] - Dot(bl.bending_moment[k], n) * n;
-      mb += (c.normal_stiffness * sec.inertia) * dtheta_b;
+      const double bending_stiffness = c.normal_stiffness * sec.inertia;  // k̄n·Ī
+      mb += bending_stiffness * dtheta_b;
+      if (std::isfinite(c.bending_yield_stress)) {
+        // Plastic hinge: return the moment to the yield surface |M̄b| = M̄p, as Coulomb slip
+        // returns the shear force; the plastic rotation is (|M̄b trial| − M̄p)/(k̄n·Ī).
+        const double limit = PlasticBendingMoment(c.bending_yield_stress, sec.radius);
+        const double trial = Norm(mb);
+        if (trial > limit) {
+          if constexpr (kTrackEnergy) plastic += limit * (trial - limit) / bending_stiffness;
+          mb *= limit / trial;
+        }
+      }
       double sigma = 0.0, tau = 0.0;
       BondStresses(c, sec, fn, fs, mt, mb, sigma, tau);
       if (sigma > c.tensile_strength || tau > c.shear_strength) {
@@ -361,7 +372,10 @@ void World::BondStage() {
       torque[j] += lever_j * nf - m;
     }
   }
-  if constexpr (kTrackEnergy) state_.energy.bond_break_released += released;
+  if constexpr (kTrackEnergy) {
+    state_.energy.bond_break_released += released;
+    state_.energy.bond_plastic_dissipated += plastic;
+  }
   // A bond breaking is physics, not an anomaly: read it with BrokenBondCount().
 }
 

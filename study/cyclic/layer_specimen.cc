@@ -274,6 +274,12 @@ std::string PreparedKey(const SpecimenSpec& s, std::uint64_t seed) {
                        Hex(g.bond.normal_stiffness), Hex(g.bond.shear_stiffness),
                        Hex(g.bond.tensile_strength), Hex(g.material.contact.normal_stiffness),
                        Hex(g.material.contact.friction), Hex(s.geogrid_inertia_scale));
+    // Appended only when not PFC's defaults, so that specimens prepared before these options
+    // existed keep their keys.
+    if (g.bond.moment_contribution != 1.0 || std::isfinite(g.bond.bending_yield_stress)) {
+      key += fmt::format("|{}|{}", Hex(g.bond.moment_contribution),
+                         Hex(g.bond.bending_yield_stress));
+    }
   }
   return key;
 }

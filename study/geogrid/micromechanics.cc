@@ -47,6 +47,17 @@ BondProperties BondPropertiesFor(const GeogridProduct& p, const Micromechanics& 
                          FormatNumber(p.target_stiffness) + " N/m; use the tension-only estimate");
   }
   b.tensile_strength = m.bond_tensile_strength;
+  // How the rib fails. The rib's strength is measured in tension (single-rib tests, Table 4.1),
+  // and an oriented polypropylene rib yields in bending rather than snapping. PFC's default
+  // β̄ = 1 breaks a bond once σ̄c is reached at the disc's edge by bending alone — at a moment
+  // σ̄c·Ī/R̄ = 0.35 N·m for TX190L, where stones press ribs between junctions — so a sheet under
+  // a plate tore by bending while its largest tension stayed below 15 % of the rib strength
+  // (README, "Where the cyclic test stands"). So: bonds break in tension or shear only
+  // (β̄ = 0), and the bending moment yields at the full plastic moment σ̄y·4R̄³/3 with
+  // σ̄y = σ̄c (inferred: the thesis gives no yield stress; drawn polypropylene's yield is close
+  // to its strength).
+  b.moment_contribution = 0.0;
+  b.bending_yield_stress = m.bond_tensile_strength;
   return b;
 }
 

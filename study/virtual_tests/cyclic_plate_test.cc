@@ -31,6 +31,8 @@ struct CyclicOptions {
   std::string specimen_cache;
   bool log_progress = false;
   double loading_inertia_scale = 0.0;  // geogrid inertia scale while loading; 0: preparation's
+  double aggregate_loading_inertia_scale = 1.0;  // aggregate inertia scale while loading
+  bool geogrid_inert_while_loading = false;  // the sheet stays but touches nothing (diagnostic)
   design_methods::GiroudHanInput giroud_han;  // load and radius filled from the plate
 };
 
@@ -179,6 +181,12 @@ CyclicOptions Read(const nlohmann::json& p, const std::string& pointer,
   o.specimen_cache = r.String("specimen_cache", "");
   o.log_progress = r.Boolean("log_progress", false);
   o.loading_inertia_scale = r.Number("geogrid_loading_inertia_scale", 0.0, 0.0, 1e9);
+  o.aggregate_loading_inertia_scale =
+      r.Number("aggregate_loading_inertia_scale", o.aggregate_loading_inertia_scale, 1.0, 1e6);
+  o.geogrid_inert_while_loading = r.Boolean("geogrid_inert_while_loading", false);
+  if (o.geogrid_inert_while_loading && !s.stabilized) {
+    r.Issue("geogrid_inert_while_loading", "true", "needs stabilized = true (there is no geogrid)");
+  }
   {
     ParameterReader g(Nested(p, "giroud_han"), pointer + "/giroud_han", issues);
     design_methods::GiroudHanInput& gh = o.giroud_han;
@@ -304,10 +312,27 @@ CaseResult RunCase(const CyclicOptions& o, const cy::SpecimenSpec& spec, std::ui
                  1e3 * r.rut, r.peak_force, r.duration);
     };
   }
-  if (o.loading_inertia_scale > 0.0 && c.specimen.geogrid_spheres > 0) {
-    // The mass-scaling check: the same prepared specimen loaded with another geogrid scale.
-    c.specimen.world.SetInertiaScale(cy::kGeogridGroup, o.loading_inertia_scale);
-    c.specimen.geogrid_inertia_scale = o.loading_inertia_scale;
+  // Mass scaling for the loading. The aggregate's inertia (not its weight) scaled by s lengthens
+  // the step by √s while the cycle's duration, set by the plate's own mass and weight, stays the
+  // same: a quasi-static cycle costs √s times fewer steps. The geogrid's scale follows, so that
+  // it still does not set the step. The check that neither changes the rut: README, "Where the
+  // cyclic test stands".
+  const double aggregate_scale = o.aggregate_loading_inertia_scale;
+  if (aggregate_scale != 1.0) c.specimen.world.SetInertiaScale(cy::kAggregateGroup, aggregate_scale);
+  if ((o.loading_inertia_scale > 0.0 || aggregate_scale != 1.0) && c.specimen.geogrid_spheres > 0) {
+    const double geogrid_scale =
+        (o.loading_inertia_scale > 0.0 ? o.loading_inertia_scale : c.specimen.geogrid_inertia_scale) *
+        aggregate_scale;
+    c.specimen.world.SetInertiaScale(cy::kGeogridGroup, geogrid_scale);
+    c.specimen.geogrid_inertia_scale = geogrid_scale;
+  }
+  if (o.geogrid_inert_while_loading && c.specimen.geogrid_spheres > 0) {
+    // The stabilized specimen's packing without its reinforcement: the sheet stays where it is
+    // (so the voids it left stay too) but stones and plate pass through it. Separates what the
+    // geogrid does from what its presence did to the preparation.
+    for (MaterialId m : {cy::kAggregateMaterial, cy::kSteelMaterial}) {
+      c.specimen.world.SetPairInteraction(cy::kGeogridMaterial, m, false);
+    }
   }
   c.test = cy::RunPlateTest(c.specimen, plate, on_cycle);
   c.specimen.time_step = c.specimen.world.time_step();

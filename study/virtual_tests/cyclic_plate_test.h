@@ -11,7 +11,9 @@
 //                        into spheres for the layer's solid volume; max_particles (200000) caps it
 // Geogrid:
 //   geogrid              {product ("TX190L"), radius_multiplier, spheres_per_rib,
-//                        bond_normal_stiffness(_factor), bond_tensile_strength, contact_friction}
+//                        bond_normal_stiffness(_factor), bond_tensile_strength,
+//                        bond_moment_contribution (β̄, 0), bond_bending_yield_stress (the
+//                        tensile strength; 0: elastic bending), contact_friction}
 //                        as the geogrid lab tests read them (geogrid_specimen.h); its rib length
 //                        scales Dmax
 //   stabilized           with the geogrid (true)
@@ -20,6 +22,12 @@
 //   geogrid_inertia_scale  selective mass scaling of the geogrid (0: automatic)
 //   geogrid_loading_inertia_scale  another scale for the loading only (0: the same), to check on
 //                        one prepared specimen that the scaling does not change the rut
+//   aggregate_loading_inertia_scale  inertia (not weight) of the aggregate × this while loading
+//                        (1); the geogrid's scale is multiplied by it too. A quasi-static cycle
+//                        then takes √scale times fewer steps
+//   geogrid_inert_while_loading  diagnostic (false): the prepared sheet stays in place but its
+//                        contacts with stones and plate carry nothing — the stabilized
+//                        specimen's packing without its reinforcement
 // Specimen: layer_thickness (0.25), target_porosity (0.40), porosity_tolerance (0.01),
 //   periods_x (6), periods_y (3) (TX190L: 0.36 m × 0.312 m), lifts (4), geogrid_lift (2),
 //   aggregate {density 2650, normal_stiffness 2e7, shear_stiffness kn/2, friction 0.7,

@@ -1,5 +1,7 @@
 #include "study/virtual_tests/geogrid_specimen.h"
 
+#include <limits>
+
 #include "engine/error.h"
 
 namespace interlock {
@@ -40,6 +42,12 @@ GeogridSpecimen ReadGeogridSpecimen(ParameterReader& r) {
   }
   s.bond.shear_stiffness = shear_ratio * s.bond.normal_stiffness;
   s.bond.tensile_strength = r.Positive("bond_tensile_strength", s.bond.tensile_strength, 1e15);
+  s.bond.moment_contribution =
+      r.Number("bond_moment_contribution", s.bond.moment_contribution, 0.0, 1.0);
+  // Plastic bending (engine/parallel_bond.h); default the tensile strength (micromechanics.cc);
+  // 0 keeps the bonds elastic in bending.
+  const double yield = r.Number("bond_bending_yield_stress", s.bond.tensile_strength, 0.0, 1e15);
+  s.bond.bending_yield_stress = yield > 0.0 ? yield : std::numeric_limits<double>::infinity();
 
   s.material.name = s.product.name;
   s.material.density = s.product.density;

@@ -9,6 +9,10 @@
 //   bond_normal_stiffness_factor  multiplies the default estimate (a well-scaled calibration
 //                                 variable: 1 is the estimate) [-]
 //   bond_tensile_strength         σ̄c [Pa]; default: rib strength / Ā
+//   bond_moment_contribution      β̄ of σ̄ = F̄n/Ā + β̄·|M̄b|·R̄/Ī (default 0: ribs break in
+//                                 tension; 1 is PFC's default; micromechanics.cc says why)
+//   bond_bending_yield_stress     σ̄y [Pa]: the bending moment yields at σ̄y·4R̄³/3 (default
+//                                 the bond tensile strength; 0: elastic bending)
 //   contact_friction              friction of the spheres' linear contacts (default 0.5)
 // k̄s follows k̄n with the ratio G/E, G = E/(2(1+ν)) (thesis §4.4.2).
 #pragma once

@@ -75,6 +75,21 @@ TEST(CyclicPlateCheck, UnknownKeysAndNestedObjects) {
 TEST(CyclicPlateCheck, TwinNeedsTheStabilizedCase) {
   EXPECT_TRUE(Names(CheckOf({{"twin", true}, {"stabilized", false}}), "/test/parameters/twin",
                     "stabilized"));
+  EXPECT_TRUE(Names(CheckOf({{"geogrid_inert_while_loading", true}, {"stabilized", false}}),
+                    "/test/parameters/geogrid_inert_while_loading", "stabilized"));
+}
+
+TEST(CyclicPlateCheck, MassScalingAndBondFailureOptions) {
+  EXPECT_TRUE(Names(CheckOf({{"aggregate_loading_inertia_scale", 0.5}}),
+                    "/test/parameters/aggregate_loading_inertia_scale", "must be in"));
+  EXPECT_TRUE(Names(CheckOf({{"geogrid", {{"bond_moment_contribution", 2.0}}}}),
+                    "/test/parameters/geogrid/bond_moment_contribution", "must be in"));
+  EXPECT_TRUE(Names(CheckOf({{"geogrid", {{"bond_bending_yield_stress", -1.0}}}}),
+                    "/test/parameters/geogrid/bond_bending_yield_stress", "must be in"));
+  const auto fine = CheckOf({{"aggregate_loading_inertia_scale", 4.0},
+                             {"geogrid", {{"bond_moment_contribution", 1.0},
+                                          {"bond_bending_yield_stress", 0.0}}}});
+  EXPECT_TRUE(fine.empty()) << All(fine);
 }
 
 TEST(CyclicPlateCheck, ParticlesThatCannotFitTheBox) {

@@ -238,9 +238,12 @@ TEST(Snapshot, WrongVersionIsRefused) {
   world.Prepare();
   world.SaveSnapshot(file.path);
   std::vector<char> bytes = ReadBytes(file.path);
-  bytes[8] = 7;  // version 7
+  bytes[8] = 99;  // newer than this build
   WriteBytes(file.path, bytes);
-  ExpectRefused(file.path, "format version 7");
+  ExpectRefused(file.path, "format version 99");
+  bytes[8] = 4;  // older than the oldest it reads (5)
+  WriteBytes(file.path, bytes);
+  ExpectRefused(file.path, "format version 4");
 }
 
 // Offset of the 64-bit count that precedes the body position array: found as the count n

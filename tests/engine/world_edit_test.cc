@@ -1,8 +1,10 @@
 // Changing a world between runs: per-body inertia scaling, adding bodies without losing the
-// contact history, and run-wide settings changed mid-run.
+// contact history, run-wide settings changed mid-run, and material pairs made inert.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "engine/error.h"
 #include "engine/world.h"
@@ -164,6 +166,59 @@ TEST(WorldEdit, AGuidedClumpMovesOnlyAlongItsFreeAxis) {
   EXPECT_NEAR(w.clumps().position[c].z, start.z - 0.5 * 9.81 * t * t, 1e-9);
   EXPECT_EQ(Norm(w.clumps().angular_velocity[c]), 0.0);
   EXPECT_THROW(w.SetClumpFreeDofs(c, 16), InputError);
+}
+
+// Two spheres of different materials sent at each other, head on, without gravity: one world
+// with the pair inert, one without.
+TEST(WorldEdit, InertMaterialPairsPassThroughEachOtherAndCanBeRestored) {
+  auto collide = [](bool inert, const std::string& snapshot) {
+    World w = Empty(0.0);
+    Material other;
+    other.name = "other";
+    other.contact.normal_stiffness = 1e5;
+    other.contact.shear_stiffness = 5e4;
+    const MaterialId b_material = w.AddMaterial(other);
+    SphereSpec a;
+    a.position = {0.45, 0.5, 0.5};
+    a.radius = 0.01;
+    a.velocity = {0.1, 0.0, 0.0};
+    w.AddSphere(a);
+    SphereSpec b = a;
+    b.position = {0.55, 0.5, 0.5};
+    b.velocity = {-0.1, 0.0, 0.0};
+    b.material = b_material;
+    w.AddSphere(b);
+    if (inert) w.SetPairInteraction(0, b_material, false);
+    if (!snapshot.empty()) {
+      w.SaveSnapshot(snapshot);
+      w = World::LoadSnapshot(snapshot);
+    }
+    while (w.time() < 1.0) {  // they meet after 0.4 s
+      if (!w.Run(100).ok()) ADD_FAILURE() << "run failed";
+    }
+    return w.bodies().velocity[w.IndexOf(0)].x;
+  };
+  EXPECT_LT(collide(false, ""), 0.0);  // bounced back
+  EXPECT_DOUBLE_EQ(collide(true, ""), 0.1);  // passed through, untouched
+  const std::string path = ::testing::TempDir() + "inert_pairs.snap";
+  EXPECT_DOUBLE_EQ(collide(true, path), 0.1);  // the setting survives a snapshot
+  std::remove(path.c_str());
+
+  // Restored: the pair touches again.
+  World w = Empty(0.0);
+  const MaterialId second = w.AddMaterial(Material{});
+  w.SetPairInteraction(0, second, false);
+  w.SetPairInteraction(second, 0, true);
+  SphereSpec a;
+  a.position = {0.5, 0.5, 0.5};
+  a.radius = 0.01;
+  w.AddSphere(a);
+  SphereSpec b = a;
+  b.position = {0.515, 0.5, 0.5};
+  b.material = second;
+  w.AddSphere(b);
+  ASSERT_TRUE(w.Step().ok());
+  EXPECT_GT(w.ContactCount(), 0u);
 }
 
 }  // namespace

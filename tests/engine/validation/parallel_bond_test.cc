@@ -16,7 +16,9 @@
 //    Euler–Bernoulli, ω1 = 1.8751²·sqrt(E·I/(μ·ℓ⁴)), μ = m/L, ℓ = nL (Timoshenko & Young);
 //  * torsion: n twist springs k̄s·J̄ in series, torque = G·J̄·θ/ℓ with G = k̄s·L;
 //  * strength: a bond breaks when σ̄ = F̄n/Ā reaches the tensile strength, or when
-//    τ̄ = β̄·|M̄t|·R̄/J̄ reaches the shear strength (Potyondy & Cundall 2004, eqs. 12-13).
+//    τ̄ = β̄·|M̄t|·R̄/J̄ reaches the shear strength (Potyondy & Cundall 2004, eqs. 12-13);
+//  * plastic bending: with a bending yield stress σ̄y the moment stops at M̄p = σ̄y·4R̄³/3, the
+//    rotation beyond is dissipated as M̄p·θp, and unloading is elastic again.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -51,6 +53,7 @@ struct ChainOptions {
   double tensile_strength = std::numeric_limits<double>::infinity();
   double shear_strength = std::numeric_limits<double>::infinity();
   double moment_contribution = 1.0;
+  double bending_yield_stress = std::numeric_limits<double>::infinity();
   double local_damping = 0.7;
   bool clamp_first = true;        // sphere 0 kinematic at rest
   bool kinematic_last = false;
@@ -91,6 +94,7 @@ Chain MakeChain(const ChainOptions& o) {
   p.tensile_strength = o.tensile_strength;
   p.shear_strength = o.shear_strength;
   p.moment_contribution = o.moment_contribution;
+  p.bending_yield_stress = o.bending_yield_stress;
   c.bond_type = c.world.AddBondType(p);
   for (int k = 0; k < o.bonds; ++k) c.world.AddBond(c.ids[k], c.ids[k + 1], c.bond_type);
   return c;
@@ -364,6 +368,82 @@ TEST(ParallelBondStrength, BreaksInTwistWhenTheMomentTermReachesShearStrength) {
   EXPECT_NEAR(last_intact, moment, 2e-3 * moment);
 }
 
+// One bond bent at a constant rate: sphere 0 clamped, sphere 1 turned about y (kinematic).
+Chain BentBond(double yield_stress, double moment_contribution, double tensile_strength) {
+  ChainOptions o;
+  o.bonds = 1;
+  o.gap = 1e-6;
+  o.kinematic_last = true;
+  o.bending_yield_stress = yield_stress;
+  o.moment_contribution = moment_contribution;
+  o.tensile_strength = tensile_strength;
+  o.time_step = 1e-7;
+  return MakeChain(o);
+}
+
+TEST(ParallelBondPlastic, MomentStopsAtThePlasticMomentAndTheRestIsDissipated) {
+  const double yield = 2.0e6;  // Pa
+  Chain c = BentBond(yield, 0.0, 1.0e6);  // β̄ = 0: bending cannot break it
+  const double rate = 2.0;                // rad/s
+  c.world.SetBodyAngularVelocity(c.ids.back(), {0, rate, 0});
+  c.world.Prepare();
+  const double kb = kBondKn * BondInertia();  // k̄n·Ī
+  const double plastic_moment = yield * 4.0 / 3.0 * std::pow(kRadius, 3);
+  const double yield_rotation = plastic_moment / kb;
+  const auto steps = static_cast<std::int64_t>(3.0 * yield_rotation / (rate * 1e-7));
+  ASSERT_TRUE(c.world.Run(steps).ok());
+  const double theta = rate * steps * 1e-7;
+  const BondReport b = c.world.BondStateAt(0);
+  EXPECT_FALSE(b.broken);
+  EXPECT_NEAR(b.bending_moment, plastic_moment, 1e-9 * plastic_moment);
+  const double plastic = plastic_moment * (theta - yield_rotation);
+  EXPECT_NEAR(c.world.Energy().flows.bond_plastic_dissipated, plastic, 0.01 * plastic);
+  // Unloading is elastic: turning back by a quarter of the yield rotation sheds k̄n·Ī·Δθ.
+  c.world.SetBodyAngularVelocity(c.ids.back(), {0, -rate, 0});
+  const auto back = static_cast<std::int64_t>(0.25 * yield_rotation / (rate * 1e-7));
+  const double dissipated = c.world.Energy().flows.bond_plastic_dissipated;
+  ASSERT_TRUE(c.world.Run(back).ok());
+  const double expected = plastic_moment - kb * rate * back * 1e-7;
+  EXPECT_NEAR(c.world.BondStateAt(0).bending_moment, expected, 1e-6 * plastic_moment);
+  EXPECT_EQ(c.world.Energy().flows.bond_plastic_dissipated, dissipated);
+}
+
+TEST(ParallelBondPlastic, WithFullMomentContributionTheBondBreaksAtFirstYieldInstead) {
+  // σ̄y = σ̄c and β̄ = 1: σ̄ = |M̄b|·R̄/Ī reaches σ̄c at M̄b = σ̄c·Ī/R̄ = (3π/16)·M̄p, before the
+  // plastic moment — the brittle P&C criterion, whatever the yield.
+  const double strength = 2.0e6;
+  Chain c = BentBond(strength, 1.0, strength);
+  c.world.SetBodyAngularVelocity(c.ids.back(), {0, 2.0, 0});
+  c.world.Prepare();
+  double last_intact = 0.0;
+  for (int step = 0; step < 400000 && c.world.BrokenBondCount() == 0; ++step) {
+    last_intact = c.world.BondStateAt(0).bending_moment;
+    ASSERT_TRUE(c.world.Step().ok());
+  }
+  ASSERT_EQ(c.world.BrokenBondCount(), 1u);
+  const double first_yield = strength * BondInertia() / kRadius;
+  EXPECT_NEAR(last_intact, first_yield, 2e-3 * first_yield);
+  EXPECT_EQ(c.world.Energy().flows.bond_plastic_dissipated, 0.0);
+}
+
+TEST(ParallelBondPlastic, UndampedYieldingChainKeepsTheEnergyBalance) {
+  ChainOptions o;
+  o.bonds = 10;
+  o.gap = 1e-6;
+  o.local_damping = 0.0;
+  o.clamp_first = false;
+  o.bending_yield_stress = 100.0;  // Pa: low enough that the bent chain yields
+  Chain c = MakeChain(o);
+  c.world.SetBodyVelocity(c.ids.back(), {1e-3, 2e-3, -1e-3});
+  c.world.SetBodyAngularVelocity(c.ids[3], {1.0, 0.5, -0.3});
+  c.world.Prepare();
+  const double e0 = c.world.Energy().Total();
+  ASSERT_TRUE(c.world.Run(200000).ok());
+  const EnergyReport e = c.world.Energy();
+  EXPECT_GT(e.flows.bond_plastic_dissipated, 0.05 * e0);
+  EXPECT_NEAR(e.Total(), e0, 2e-3 * e0);
+}
+
 TEST(ParallelBondEnergy, UndampedVibratingChainConservesEnergy) {
   ChainOptions o;
   o.bonds = 10;
@@ -441,6 +521,10 @@ TEST(ParallelBondInput, BadPropertiesAndPairsAreRejected) {
   p.normal_stiffness = 1e12;
   p.moment_contribution = 1.5;
   EXPECT_THROW(c.world.AddBondType(p), InputError);
+  p.moment_contribution = 1.0;
+  p.bending_yield_stress = 0.0;
+  EXPECT_THROW(c.world.AddBondType(p), InputError);
+  p.bending_yield_stress = std::numeric_limits<double>::infinity();
   EXPECT_THROW(c.world.AddBond(c.ids[0], c.ids[0], c.bond_type), InputError);
   EXPECT_THROW(c.world.AddBond(c.ids[0], c.ids[1], c.bond_type), InputError);  // duplicate
   EXPECT_THROW(c.world.AddBond(c.ids[0], 9999, c.bond_type), InputError);
