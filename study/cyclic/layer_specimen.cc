@@ -267,6 +267,7 @@ std::string BaseKey(const SpecimenSpec& s, std::uint64_t seed) {
 std::string PreparedKey(const SpecimenSpec& s, std::uint64_t seed) {
   std::string key = BaseKey(s, seed) + fmt::format("|{}|{}|{}", Hex(s.porosity_tolerance),
                                                     Hex(s.max_compaction_time), s.stabilized);
+  if (s.compaction_porosity > 0.0) key += fmt::format("|compaction {}", Hex(s.compaction_porosity));
   if (s.stabilized) {
     const GeogridSpecimen& g = s.geogrid;
     key += fmt::format("|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", g.product.name, Hex(g.product.sphere_radius),
@@ -361,6 +362,9 @@ void SpecimenSpec::Validate(const std::string& path) const {
   }
   if (!(porosity_tolerance >= 0.0 && porosity_tolerance < 0.2)) {
     fail("porosity_tolerance", porosity_tolerance, "must be in [0, 0.2)");
+  }
+  if (!(compaction_porosity == 0.0 || (compaction_porosity > 0.2 && compaction_porosity < 0.7))) {
+    fail("compaction_porosity", compaction_porosity, "must be 0 (target + tolerance) or in (0.2, 0.7)");
   }
   if (periods_x < 1) fail("periods_x", periods_x, "must be >= 1");
   if (periods_y < 1) fail("periods_y", periods_y, "must be >= 1");
@@ -537,7 +541,8 @@ PreparedSpecimen PrepareSpecimen(const SpecimenSpec& spec, std::uint64_t seed,
 
   // Compaction under the surcharge until the target porosity, then the specimen at rest.
   const double column = spec.Dmax();
-  const double limit = spec.target_porosity + spec.porosity_tolerance;
+  const double limit = spec.compaction_porosity > 0.0 ? spec.compaction_porosity
+                                                     : spec.target_porosity + spec.porosity_tolerance;
   double porosity = LayerPorosity(world, SurfaceHeight(world, kAggregateGroup, column));
   if (porosity > limit && spec.surcharge_pressure > 0.0) {
     PlaceSurcharge(world, out.surcharge, out.surcharge_orientation, spec, pebble);
@@ -552,11 +557,14 @@ PreparedSpecimen PrepareSpecimen(const SpecimenSpec& spec, std::uint64_t seed,
     ParkSurcharge(world, out.surcharge, out.surcharge_orientation, spec, pebble);
   }
   if (porosity > limit) {
+    const bool own = spec.compaction_porosity > 0.0;
     throw PreparationError(
-        "/test/parameters/target_porosity", FormatNumber(spec.target_porosity),
+        own ? "/test/parameters/compaction_porosity" : "/test/parameters/target_porosity",
+        FormatNumber(own ? spec.compaction_porosity : spec.target_porosity),
         fmt::format("not reached: the layer's porosity is {:.4f} after {:.3g} s under the "
-                    "surcharge ({:.4g} Pa; limit target + porosity_tolerance = {:.4f}); raise "
-                    "target_porosity, surcharge_pressure or max_compaction_time, or lower "
+                    "surcharge ({:.4g} Pa; limit {:.4f}: compaction_porosity, or target + "
+                    "porosity_tolerance); raise target_porosity or compaction_porosity, "
+                    "surcharge_pressure or max_compaction_time, or lower "
                     "preparation_friction",
                     porosity, spec.max_compaction_time, spec.surcharge_pressure, limit));
   }

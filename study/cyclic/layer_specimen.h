@@ -92,6 +92,9 @@ struct SpecimenSpec {
   double layer_thickness = 0.250;        // [m] (thesis: 250 mm)
   double target_porosity = 0.40;         // of the whole layer, sets the particle counts [-]
   double porosity_tolerance = 0.01;      // compaction ends at target + tolerance [-]
+  // Compaction ends at this porosity instead (0: target + tolerance) [-]. Lower than both
+  // cases' poured porosity, it brings a stabilized specimen and its twin to the same density.
+  double compaction_porosity = 0.0;
   int periods_x = 6;                     // box: periods_x × a along x ...
   int periods_y = 3;                     // ... and periods_y × a√3 along y
   int lifts = 4;

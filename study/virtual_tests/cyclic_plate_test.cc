@@ -127,6 +127,7 @@ CyclicOptions Read(const nlohmann::json& p, const std::string& pointer,
   s.layer_thickness = r.Positive("layer_thickness", s.layer_thickness, 10.0);
   s.target_porosity = r.Number("target_porosity", s.target_porosity, 0.2, 0.7, true);
   s.porosity_tolerance = r.Number("porosity_tolerance", s.porosity_tolerance, 0.0, 0.2);
+  s.compaction_porosity = r.Number("compaction_porosity", 0.0, 0.0, 0.7);
   s.periods_x = r.Integer("periods_x", s.periods_x, 1, 1000);
   s.periods_y = r.Integer("periods_y", s.periods_y, 1, 1000);
   s.lifts = r.Integer("lifts", s.lifts, 2, 20);

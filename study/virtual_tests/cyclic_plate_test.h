@@ -29,6 +29,7 @@
 //                        contacts with stones and plate carry nothing — the stabilized
 //                        specimen's packing without its reinforcement
 // Specimen: layer_thickness (0.25), target_porosity (0.40), porosity_tolerance (0.01),
+//   compaction_porosity (0: the surcharge compacts to target + tolerance; else to this),
 //   periods_x (6), periods_y (3) (TX190L: 0.36 m × 0.312 m), lifts (4), geogrid_lift (2),
 //   aggregate {density 2650, normal_stiffness 2e7, shear_stiffness kn/2, friction 0.7,
 //   normal_damping 0.3}, subgrade_stiffness (4.9e6), subgrade_friction (0.5),

@@ -86,7 +86,9 @@ TEST(CyclicPlateCheck, MassScalingAndBondFailureOptions) {
                     "/test/parameters/geogrid/bond_moment_contribution", "must be in"));
   EXPECT_TRUE(Names(CheckOf({{"geogrid", {{"bond_bending_yield_stress", -1.0}}}}),
                     "/test/parameters/geogrid/bond_bending_yield_stress", "must be in"));
-  const auto fine = CheckOf({{"aggregate_loading_inertia_scale", 4.0},
+  EXPECT_TRUE(Names(CheckOf({{"compaction_porosity", 0.1}}), "/test/parameters/compaction_porosity",
+                    "must be 0"));
+  const auto fine = CheckOf({{"aggregate_loading_inertia_scale", 4.0}, {"compaction_porosity", 0.37},
                              {"geogrid", {{"bond_moment_contribution", 1.0},
                                           {"bond_bending_yield_stress", 0.0}}}});
   EXPECT_TRUE(fine.empty()) << All(fine);
