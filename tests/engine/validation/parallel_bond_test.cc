@@ -317,6 +317,17 @@ TEST(ParallelBondTorsion, TwistStiffnessIsGJOverLength) {
   }
 }
 
+// Steps until the first bond breaks; returns what `read` gave at the last step it was intact.
+template <typename Read>
+double LastIntactBeforeBreaking(Chain& c, int max_steps, Read read) {
+  double last_intact = 0.0;
+  for (int step = 0; step < max_steps && c.world.BrokenBondCount() == 0; ++step) {
+    last_intact = read(c.world.BondStateAt(0));
+    EXPECT_TRUE(c.world.Step().ok());
+  }
+  return last_intact;
+}
+
 TEST(ParallelBondStrength, BreaksInTensionAtStrengthTimesArea) {
   ChainOptions o;
   o.bonds = 1;
@@ -329,11 +340,8 @@ TEST(ParallelBondStrength, BreaksInTensionAtStrengthTimesArea) {
   c.world.SetBodyVelocity(c.ids.back(), {v, 0, 0});
   c.world.Prepare();
   const double increment = kBondKn * BondArea() * v * c.world.time_step();
-  double last_intact = 0.0;
-  for (int step = 0; step < 200000 && c.world.BrokenBondCount() == 0; ++step) {
-    last_intact = c.world.BondStateAt(0).normal_force;
-    ASSERT_TRUE(c.world.Step().ok());
-  }
+  const double last_intact =
+      LastIntactBeforeBreaking(c, 200000, [](const BondReport& b) { return b.normal_force; });
   ASSERT_EQ(c.world.BrokenBondCount(), 1u);
   const double strength_force = o.tensile_strength * BondArea();
   EXPECT_LE(last_intact, strength_force);
@@ -357,11 +365,8 @@ TEST(ParallelBondStrength, BreaksInTwistWhenTheMomentTermReachesShearStrength) {
   Chain c = MakeChain(o);
   c.world.SetBodyAngularVelocity(c.ids.back(), {2.0, 0, 0});
   c.world.Prepare();
-  double last_intact = 0.0;
-  for (int step = 0; step < 400000 && c.world.BrokenBondCount() == 0; ++step) {
-    last_intact = c.world.BondStateAt(0).twist_moment;
-    ASSERT_TRUE(c.world.Step().ok());
-  }
+  const double last_intact =
+      LastIntactBeforeBreaking(c, 400000, [](const BondReport& b) { return b.twist_moment; });
   ASSERT_EQ(c.world.BrokenBondCount(), 1u);
   // τ̄ = β̄·|M̄t|·R̄/J̄ = τc  →  M̄t = τc·J̄/(β̄·R̄).
   const double moment = o.shear_strength * 2.0 * BondInertia() / (0.5 * kRadius);
@@ -415,11 +420,8 @@ TEST(ParallelBondPlastic, WithFullMomentContributionTheBondBreaksAtFirstYieldIns
   Chain c = BentBond(strength, 1.0, strength);
   c.world.SetBodyAngularVelocity(c.ids.back(), {0, 2.0, 0});
   c.world.Prepare();
-  double last_intact = 0.0;
-  for (int step = 0; step < 400000 && c.world.BrokenBondCount() == 0; ++step) {
-    last_intact = c.world.BondStateAt(0).bending_moment;
-    ASSERT_TRUE(c.world.Step().ok());
-  }
+  const double last_intact =
+      LastIntactBeforeBreaking(c, 400000, [](const BondReport& b) { return b.bending_moment; });
   ASSERT_EQ(c.world.BrokenBondCount(), 1u);
   const double first_yield = strength * BondInertia() / kRadius;
   EXPECT_NEAR(last_intact, first_yield, 2e-3 * first_yield);
