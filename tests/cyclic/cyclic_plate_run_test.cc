@@ -2,7 +2,8 @@
 // TX190L box, a geogrid on lift 1, a few cycles. Checks what must hold whatever the numbers:
 // the preparation reaches its porosity, the specimen is cached and reused bit for bit, the plate
 // reaches the stop force every cycle and the rut never decreases by more than the elastic
-// rebound, the unstabilized twin starts from the same lower lift.
+// rebound, the unstabilized twin starts from the same lower lift, and a sheet made inert carries
+// nothing.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -47,6 +48,19 @@ TEST(CyclicPlateRun, ReducedSpecimenEndToEnd) {
   EXPECT_EQ(again.metrics.at("specimen_from_cache"), 1.0);
   EXPECT_EQ(again.metrics.at("rut"), m.at("rut"));
   EXPECT_EQ(again.metrics.at("rut_unstabilized"), m.at("rut_unstabilized"));
+  // The geogrid's bonds carry tension under the plate, and break in tension only.
+  EXPECT_GT(m.at("bond_max_tension"), 10.0);
+  // The same stabilized specimen with its sheet made inert: stones and plate pass through it,
+  // so its bonds carry (next to) nothing while the plate still reaches the stop force.
+  nlohmann::json inert = p;
+  inert["twin"] = false;
+  inert["geogrid_inert_while_loading"] = true;
+  const TestOutcome ghost = test->Run(inert, 1);
+  ASSERT_EQ(ghost.status, EvaluationStatus::kOk) << ghost.message;
+  EXPECT_EQ(ghost.metrics.at("specimen_from_cache"), 1.0);
+  EXPECT_LT(ghost.metrics.at("bond_max_tension"), 0.01 * m.at("bond_max_tension"));
+  EXPECT_GE(ghost.metrics.at("peak_force_mean"), 40e3);
+  EXPECT_NE(ghost.metrics.at("rut"), m.at("rut"));
   std::filesystem::remove_all(cache);
 }
 
