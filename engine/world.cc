@@ -74,7 +74,8 @@ void World::SetPairInteraction(MaterialId a, MaterialId b, bool interact) {
   if (!interact && !listed) inert.insert(at, key);
   if (interact && listed) inert.erase(at);
   prepared_ = false;
-  state_.lists_valid = false;  // the pairs change: rebuild (contact history is not carried)
+  // The pairs change: rebuild at the next step, carrying the contact history of the others.
+  if (state_.lists_valid) rebuild_pending_ = true;
 }
 
 BodyId World::AddSphere(const SphereSpec& sphere) {

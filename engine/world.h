@@ -97,7 +97,8 @@ class World {
   MaterialId AddMaterial(const Material& material);
   void SetPairProperties(MaterialId a, MaterialId b, const ContactProperties& properties);
   // Whether bodies of materials a and b touch (default: they do). With false their pairs are
-  // left out of the neighbour list at the next rebuild (forced now): they pass through each
+  // left out of the neighbour list from the next step on (a rebuild is forced; the other
+  // contacts keep their history): they pass through each
   // other and exchange no force — e.g. to make a reinforcement inert and see what its presence
   // alone did to a packing.
   void SetPairInteraction(MaterialId a, MaterialId b, bool interact);
