@@ -24,15 +24,8 @@ namespace interlock {
 namespace {
 
 using test::Parse;
+using test::RunText;
 using test::TempDir;
-
-StudyOutcome RunText(const std::string& text, const std::string& dir, int jobs = 1) {
-  RunnerOptions o;
-  o.out_dir = dir;
-  o.quiet = true;
-  o.jobs = jobs;
-  return RunStudy(Parse(text), text, o);
-}
 
 // Sphere function, minimum at 0, but the budget |x| <= 1.5 known before running excludes
 // the far corner of the box; the minimum is feasible.
@@ -94,11 +87,7 @@ TEST(OptimizeStages, PrerunConstraintSkipsPointsAndConfirmationRunsTheBest) {
   EXPECT_NE(text.str().find("corner"), std::string::npos);
   EXPECT_NE(text.str().find("skipped: not run"), std::string::npos);
   // Resumed, every evaluation (skipped ones too) is answered from the store.
-  RunnerOptions o;
-  o.out_dir = dir;
-  o.quiet = true;
-  o.mode = OpenMode::kResume;
-  const StudyOutcome again = RunStudy(Parse(kBudgeted), kBudgeted, o);
+  const StudyOutcome again = RunText(kBudgeted, dir, OpenMode::kResume);
   EXPECT_EQ(again.computed, 0);
   EXPECT_EQ(again.best_index, out.best_index);
   std::filesystem::remove_all(dir);
@@ -134,8 +123,8 @@ TEST(OptimizeStages, InfeasibleStartWithoutInitialDesignIsRefused) {
 
 TEST(OptimizeStages, ParallelJobsGiveTheSameResults) {
   const std::string serial_dir = TempDir("serial"), parallel_dir = TempDir("parallel");
-  const StudyOutcome serial = RunText(kBudgeted, serial_dir, 1);
-  const StudyOutcome parallel = RunText(kBudgeted, parallel_dir, 2);
+  const StudyOutcome serial = RunText(kBudgeted, serial_dir, OpenMode::kCreate, 1);
+  const StudyOutcome parallel = RunText(kBudgeted, parallel_dir, OpenMode::kCreate, 2);
   EXPECT_EQ(serial.best_point, parallel.best_point);
   EXPECT_EQ(serial.best_value, parallel.best_value);
   const auto a = ResultStore::OpenReadOnly(serial.store_path);
@@ -219,11 +208,7 @@ TEST(OptimizeStages, FinishedEvaluationsOfABatchAreStoredBeforeTheBatchEnds) {
   ASSERT_EQ(store->evaluations().size(), 2u);
   EXPECT_EQ(store->evaluations()[0].replicates.size(), 2u);
   // Resumed with a runner that works, the two are answered from the store.
-  RunnerOptions again;
-  again.out_dir = dir;
-  again.quiet = true;
-  again.mode = OpenMode::kResume;
-  const StudyOutcome out = RunStudy(Parse(text), text, again);
+  const StudyOutcome out = RunText(text, dir, OpenMode::kResume);
   EXPECT_EQ(out.reused, 2);
   EXPECT_EQ(out.computed, 7);
   std::filesystem::remove_all(dir);

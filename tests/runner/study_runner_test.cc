@@ -17,15 +17,8 @@ namespace interlock {
 namespace {
 
 using test::Parse;
+using test::RunText;
 using test::TempDir;
-
-StudyOutcome RunText(const std::string& text, const std::string& dir, OpenMode mode = OpenMode::kCreate) {
-  RunnerOptions o;
-  o.out_dir = dir;
-  o.mode = mode;
-  o.quiet = true;
-  return RunStudy(Parse(text), text, o);
-}
 
 const char* kSphereOptimize = R"({
   "name": "sphere-cobyla", "kind": "optimize",

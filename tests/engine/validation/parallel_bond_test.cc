@@ -428,39 +428,34 @@ TEST(ParallelBondPlastic, WithFullMomentContributionTheBondBreaksAtFirstYieldIns
   EXPECT_EQ(c.world.Energy().flows.bond_plastic_dissipated, 0.0);
 }
 
-TEST(ParallelBondPlastic, UndampedYieldingChainKeepsTheEnergyBalance) {
+// An undamped free chain stretched, bent and twisted at once, run for 2e5 steps; returns the
+// ledger's total before (first) and the report after (second).
+std::pair<double, EnergyReport> VibratingChain(double bending_yield_stress) {
   ChainOptions o;
   o.bonds = 10;
   o.gap = 1e-6;
   o.local_damping = 0.0;
   o.clamp_first = false;
-  o.bending_yield_stress = 100.0;  // Pa: low enough that the bent chain yields
+  o.bending_yield_stress = bending_yield_stress;
   Chain c = MakeChain(o);
   c.world.SetBodyVelocity(c.ids.back(), {1e-3, 2e-3, -1e-3});
   c.world.SetBodyAngularVelocity(c.ids[3], {1.0, 0.5, -0.3});
   c.world.Prepare();
   const double e0 = c.world.Energy().Total();
-  ASSERT_TRUE(c.world.Run(200000).ok());
-  const EnergyReport e = c.world.Energy();
+  EXPECT_TRUE(c.world.Run(200000).ok());
+  return {e0, c.world.Energy()};
+}
+
+TEST(ParallelBondPlastic, UndampedYieldingChainKeepsTheEnergyBalance) {
+  const auto [e0, e] = VibratingChain(100.0);  // Pa: low enough that the bent chain yields
   EXPECT_GT(e.flows.bond_plastic_dissipated, 0.05 * e0);
   EXPECT_NEAR(e.Total(), e0, 2e-3 * e0);
 }
 
 TEST(ParallelBondEnergy, UndampedVibratingChainConservesEnergy) {
-  ChainOptions o;
-  o.bonds = 10;
-  o.gap = 1e-6;
-  o.local_damping = 0.0;
-  o.clamp_first = false;
-  Chain c = MakeChain(o);
-  // Stretch, bend and twist at once.
-  c.world.SetBodyVelocity(c.ids.back(), {1e-3, 2e-3, -1e-3});
-  c.world.SetBodyAngularVelocity(c.ids[3], {1.0, 0.5, -0.3});
-  c.world.Prepare();
-  const double e0 = c.world.Energy().Total();
-  ASSERT_TRUE(c.world.Run(200000).ok());
-  const EnergyReport e = c.world.Energy();
+  const auto [e0, e] = VibratingChain(std::numeric_limits<double>::infinity());
   EXPECT_GT(e.bond_strain, 0.05 * e0);  // energy moves between kinetic and bond strain
+  EXPECT_EQ(e.flows.bond_plastic_dissipated, 0.0);
   EXPECT_NEAR(e.Total(), e0, 2e-3 * e0);
 }
 
