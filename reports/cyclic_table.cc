@@ -26,6 +26,13 @@ constexpr ThesisCyclicResult kThesis[] = {
     {"BM70", 0.7, 19.2e-3, 18.2e-3},
 };
 
+// A porosity (or any fraction) to three places, ± its standard error over replicates.
+std::string Fraction(const Stat& s) {
+  if (!std::isfinite(s.mean)) return "-";
+  if (s.n > 1) return fmt::format("{:.3f} ± {:.3f}", s.mean, s.std_error);
+  return fmt::format("{:.3f}", s.mean);
+}
+
 }  // namespace
 
 const ThesisCyclicResult* FindThesisCase(const std::string& product, double dmax_over_rib,
@@ -52,16 +59,19 @@ void WriteCyclicTable(const ResultStore& store, const StudySpec& spec, const std
       "Rut = drop of the plate centre below its height at first contact, read when the plate's "
       "contact force reaches the stop force; mean ± standard error over the replicates; benefit = "
       "1 − rut / rut without geogrid. \"extrap.\" = power-law fit a·N^b of the run's rut curve "
-      "evaluated at the extrapolation cycle. Thesis: Peralta (2016) §5.3.3, 500 cycles.\n\n"
-      "| case | Dmax/rib | Dmax [mm] | PSR | fines | cycles | replicates | rut [mm] | rut, no "
-      "geogrid [mm] | benefit [%] | rut extrap. [mm] | no geogrid extrap. [mm] | benefit extrap. "
-      "[%] | thesis rut [mm] | thesis no geogrid [mm] | thesis benefit [%] |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+      "evaluated at the extrapolation cycle. Porosity: of the prepared layer, before loading. "
+      "Thesis: Peralta (2016) §5.3.3, 500 cycles.\n\n"
+      "| case | Dmax/rib | Dmax [mm] | PSR | fines | porosity | porosity, no geogrid | cycles | "
+      "replicates | rut [mm] | rut, no geogrid [mm] | benefit [%] | rut extrap. [mm] | no geogrid "
+      "extrap. [mm] | benefit extrap. [%] | thesis rut [mm] | thesis no geogrid [mm] | thesis "
+      "benefit [%] |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
       store.study_name(), product);
   csv << "evaluation,case,dmax_over_rib,coarse_diameter,size_ratio,fines_mass_fraction,cycles,"
          "replicates,rut,rut_se,rut_unstabilized,rut_unstabilized_se,geogrid_benefit,"
          "rut_power_extrapolated,rut_unstabilized_power_extrapolated,"
-         "geogrid_benefit_extrapolated,thesis_rut,thesis_rut_unstabilized\n";
+         "geogrid_benefit_extrapolated,thesis_rut,thesis_rut_unstabilized,layer_porosity,"
+         "layer_porosity_unstabilized\n";
   for (const EvaluationRecord& e : store.evaluations()) {
     const double dmax_over_rib = Parameter(spec, e, "dmax_over_rib", 0.5);
     const double size_ratio = Parameter(spec, e, "size_ratio", 2.1);
@@ -70,6 +80,8 @@ void WriteCyclicTable(const ResultStore& store, const StudySpec& spec, const std
     const Stat rut = Of(e, "rut"), bare = Of(e, "rut_unstabilized");
     const Stat benefit = Of(e, "geogrid_benefit"), cycles = Of(e, "cycles_run");
     const Stat dmax = Of(e, "coarse_diameter");
+    const Stat porosity = Of(e, "layer_porosity");
+    const Stat bare_porosity = Of(e, "layer_porosity_unstabilized");
     const Stat rut_x = Of(e, "rut_power_extrapolated");
     const Stat bare_x = Of(e, "rut_unstabilized_power_extrapolated");
     const Stat benefit_x = Of(e, "geogrid_benefit_extrapolated");
@@ -80,18 +92,20 @@ void WriteCyclicTable(const ResultStore& store, const StudySpec& spec, const std
       t_bare = fmt::format("{:.1f}", 1e3 * thesis->rut_unstabilized);
       t_benefit = fmt::format("{:.0f}", 100 * (1.0 - thesis->rut_stabilized / thesis->rut_unstabilized));
     }
-    md << fmt::format("| {} | {:.3g} | {:.1f} | {:.3g} | {:.3g} | {:.0f} | {} | {} | {} | {} | {} | "
-                      "{} | {} | {} | {} | {} |\n",
-                      name, dmax_over_rib, 1e3 * dmax.mean, size_ratio, fines, cycles.mean, rut.n,
+    md << fmt::format("| {} | {:.3g} | {:.1f} | {:.3g} | {:.3g} | {} | {} | {:.0f} | {} | {} | {} | "
+                      "{} | {} | {} | {} | {} | {} | {} |\n",
+                      name, dmax_over_rib, 1e3 * dmax.mean, size_ratio, fines, Fraction(porosity),
+                      Fraction(bare_porosity), cycles.mean, rut.n,
                       Mm(rut), Mm(bare), Percent(benefit), Mm(rut_x), Mm(bare_x),
                       Percent(benefit_x), t_rut, t_bare, t_benefit);
     csv << fmt::format("{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{:.17g},{:.17g},"
-                       "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{}\n",
+                       "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{:.17g},{:.17g}\n",
                        e.index, name, dmax_over_rib, dmax.mean, size_ratio, fines, cycles.mean,
                        rut.n, rut.mean, rut.std_error, bare.mean, bare.std_error, benefit.mean,
                        rut_x.mean, bare_x.mean, benefit_x.mean,
                        thesis ? fmt::format("{:.17g}", thesis->rut_stabilized) : "",
-                       thesis ? fmt::format("{:.17g}", thesis->rut_unstabilized) : "");
+                       thesis ? fmt::format("{:.17g}", thesis->rut_unstabilized) : "",
+                       porosity.mean, bare_porosity.mean);
   }
   md.close();
   csv.close();

@@ -247,6 +247,28 @@ void WriteOptimizationReport(const ResultStore& store, const StudySpec& spec,
       Add(md, "\nThe thesis's figures are Peralta (2016) §5.3.3 after 500 cycles (PFC3D, 300 mm "
           "plate, 566 kPa); compare them with the DEM's at the same cycle count only.\n");
     }
+    // A reference that beats the best candidate at the confirmation fidelity: the screening's
+    // ranking did not hold there, which the "best design" above does not say by itself.
+    if (best && IsConfirmationPhase(best->phase)) {
+      for (const EvaluationRecord* r : confirmed) {
+        if (r->phase != "reference" || r->status != EvaluationStatus::kOk) continue;
+        if (!(Minimized(spec, *r) < Minimized(spec, *best))) continue;
+        const double se = std::hypot(r->std_error, best->std_error);
+        const std::string name = ReferenceName(spec, *r);
+        Add(md, "\n**Reference {} (evaluation {}) did better than the best candidate at the "
+            "confirmation fidelity**: {:.5g} ± {:.2g} against {:.5g} ± {:.2g} ({}). The "
+            "screening's ranking did not hold for it: screen with more cycles or replicates, or "
+            "confirm more designs.\n",
+            name.empty() ? "design" : name, r->index, r->objective, r->std_error, best->objective,
+            best->std_error,
+            se > 0.0 ? fmt::format("a difference of {:.1f} standard errors{}",
+                                   std::abs(r->objective - best->objective) / se,
+                                   std::abs(r->objective - best->objective) < 2.0 * se
+                                       ? ", within the replicates' scatter"
+                                       : "")
+                     : "no replicate scatter");
+      }
+    }
   }
 
   // --- every screened design ranked ---

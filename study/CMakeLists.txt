@@ -21,6 +21,7 @@ add_library(interlock_study
   virtual_tests/repose_test.cc
   virtual_tests/cyclic_plate_test.cc
   cyclic/layer_metrics.cc
+  cyclic/compaction_monitor.cc
   cyclic/layer_specimen.cc
   cyclic/plate_load.cc
   cyclic/world_frame.cc

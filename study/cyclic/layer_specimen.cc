@@ -11,6 +11,7 @@
 
 #include "engine/format.h"
 #include "study/clumps/clump_template.h"
+#include "study/cyclic/compaction_monitor.h"
 #include "study/cyclic/layer_metrics.h"
 #include "study/cyclic/specimen_file.h"
 #include "study/geogrid/install_geogrid.h"
@@ -268,6 +269,12 @@ std::string PreparedKey(const SpecimenSpec& s, std::uint64_t seed) {
   std::string key = BaseKey(s, seed) + fmt::format("|{}|{}|{}", Hex(s.porosity_tolerance),
                                                     Hex(s.max_compaction_time), s.stabilized);
   if (s.compaction_porosity > 0.0) key += fmt::format("|compaction {}", Hex(s.compaction_porosity));
+  // Refusal matters only where no compaction_porosity ends the compaction first (reached, the
+  // specimen is the same bits with or without refusal watching; refused, there is none).
+  if (s.compact_to_refusal && s.compaction_porosity == 0.0) {
+    key += fmt::format("|refusal {} {}", Hex(s.refusal_porosity_change), Hex(s.refusal_window));
+    if (s.compaction_stop_porosity > 0.0) key += "|stop " + Hex(s.compaction_stop_porosity);
+  }
   if (s.stabilized) {
     const GeogridSpecimen& g = s.geogrid;
     key += fmt::format("|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", g.product.name, Hex(g.product.sphere_radius),
@@ -304,7 +311,11 @@ nlohmann::json RecordJson(const PreparedSpecimen& p) {
            {p.surcharge_orientation.w, p.surcharge_orientation.x, p.surcharge_orientation.y,
             p.surcharge_orientation.z}},
           {"simulated_time", p.simulated_time},
-          {"wall_seconds", p.prepared_wall_seconds}};
+          {"wall_seconds", p.prepared_wall_seconds},
+          {"porosity_before_compaction", p.porosity_before_compaction},
+          {"porosity_after_compaction", p.porosity_after_compaction},
+          {"compaction_time", p.compaction_time},
+          {"compaction_end", p.compaction_end}};
 }
 
 void ReadRecord(const nlohmann::json& j, PreparedSpecimen& p) {
@@ -330,6 +341,11 @@ void ReadRecord(const nlohmann::json& j, PreparedSpecimen& p) {
   p.surcharge_orientation = Quat{q.at(0), q.at(1), q.at(2), q.at(3)};
   p.simulated_time = j.at("simulated_time");
   p.prepared_wall_seconds = j.at("wall_seconds");
+  // Absent from the records of specimens (and lower lifts) cached before they were kept.
+  p.porosity_before_compaction = j.value("porosity_before_compaction", 0.0);
+  p.porosity_after_compaction = j.value("porosity_after_compaction", 0.0);
+  p.compaction_time = j.value("compaction_time", 0.0);
+  p.compaction_end = j.value("compaction_end", std::string());
 }
 
 void SaveCached(const World& world, const nlohmann::json& record, const std::string& stem) {
@@ -364,7 +380,19 @@ void SpecimenSpec::Validate(const std::string& path) const {
     fail("porosity_tolerance", porosity_tolerance, "must be in [0, 0.2)");
   }
   if (!(compaction_porosity == 0.0 || (compaction_porosity > 0.2 && compaction_porosity < 0.7))) {
-    fail("compaction_porosity", compaction_porosity, "must be 0 (target + tolerance) or in (0.2, 0.7)");
+    fail("compaction_porosity", compaction_porosity, "must be 0 (none) or in (0.2, 0.7)");
+  }
+  if (!(compaction_stop_porosity == 0.0 ||
+        (compaction_stop_porosity > 0.2 && compaction_stop_porosity < 0.7))) {
+    fail("compaction_stop_porosity", compaction_stop_porosity, "must be 0 (none) or in (0.2, 0.7)");
+  }
+  if (!(refusal_porosity_change > 0.0 && refusal_porosity_change < 0.1)) {
+    fail("refusal_porosity_change", refusal_porosity_change, "must be in (0, 0.1)");
+  }
+  if (!(refusal_window > 0.0 && refusal_window <= max_compaction_time)) {
+    fail("refusal_window", refusal_window,
+         fmt::format("must be > 0 and at most max_compaction_time ({:.4g} s) [s]",
+                     max_compaction_time));
   }
   if (periods_x < 1) fail("periods_x", periods_x, "must be >= 1");
   if (periods_y < 1) fail("periods_y", periods_y, "must be >= 1");
@@ -539,34 +567,61 @@ PreparedSpecimen PrepareSpecimen(const SpecimenSpec& spec, std::uint64_t seed,
         world);
   }
 
-  // Compaction under the surcharge until the target porosity, then the specimen at rest.
+  // Compaction under the surcharge (compaction_monitor.h), then the specimen at rest.
   const double column = spec.Dmax();
-  const double limit = spec.compaction_porosity > 0.0 ? spec.compaction_porosity
-                                                     : spec.target_porosity + spec.porosity_tolerance;
+  const bool own = spec.compaction_porosity > 0.0;
+  const double limit = own ? spec.compaction_porosity
+                           : spec.target_porosity + spec.porosity_tolerance;
   double porosity = LayerPorosity(world, SurfaceHeight(world, kAggregateGroup, column));
-  if (porosity > limit && spec.surcharge_pressure > 0.0) {
+  out.porosity_before_compaction = porosity;
+  out.compaction_end = "not needed";
+  CompactionState state = CompactionState::kCompacting;
+  // To refusal the surcharge always goes on (unless the layer is already at its stop porosity);
+  // to a porosity only while the layer is above it.
+  const bool to_refusal = spec.compact_to_refusal && !own;
+  const bool at_stop = spec.compaction_stop_porosity > 0.0 && porosity <= spec.compaction_stop_porosity;
+  if (((to_refusal && !at_stop) || porosity > limit) && spec.surcharge_pressure > 0.0) {
+    CompactionRule rule;
+    // Without refusal the compaction stops at target + tolerance, as it always did.
+    rule.stop_porosity = to_refusal ? spec.compaction_stop_porosity : limit;
+    // Refusal also ends a compaction to a porosity it cannot reach (the error below says so).
+    rule.refusal_change = spec.compact_to_refusal ? spec.refusal_porosity_change : 0.0;
+    rule.refusal_window = spec.refusal_window;
+    CompactionMonitor monitor(rule);
     PlaceSurcharge(world, out.surcharge, out.surcharge_orientation, spec, pebble);
     world.Prepare();
+    const double weight = spec.surcharge_pressure * spec.BoxX() * spec.BoxY();
     const auto chunk = std::max<std::int64_t>(1, std::llround(kCheckInterval / world.time_step()));
     const double t0 = world.time();
-    while (porosity > limit && world.time() - t0 < spec.max_compaction_time) {
+    while (state == CompactionState::kCompacting &&
+           world.time() - t0 < spec.max_compaction_time) {
       Check(world.Run(chunk), "compaction under the surcharge");
       porosity = LayerPorosity(world, SurfaceHeight(world, kAggregateGroup, column));
-      say(fmt::format("compacting, porosity {:.4f}", porosity), world);
+      const bool resting = world.clumps().contact_force[out.surcharge].z >= 0.5 * weight;
+      state = monitor.Add(world.time(), porosity, resting);
+      say(fmt::format("compacting, porosity {:.4f}{}", porosity, resting ? "" : " (surcharge landing)"),
+          world);
     }
+    out.compaction_time = world.time() - t0;
+    out.compaction_end =
+        state == CompactionState::kCompacting ? "time limit" : ToString(state);
+    say(fmt::format("compaction ended ({}), porosity {:.4f} from {:.4f}", out.compaction_end,
+                    porosity, out.porosity_before_compaction),
+        world);
     ParkSurcharge(world, out.surcharge, out.surcharge_orientation, spec, pebble);
   }
+  out.porosity_after_compaction = porosity;
   if (porosity > limit) {
-    const bool own = spec.compaction_porosity > 0.0;
     throw PreparationError(
         own ? "/test/parameters/compaction_porosity" : "/test/parameters/target_porosity",
         FormatNumber(own ? spec.compaction_porosity : spec.target_porosity),
         fmt::format("not reached: the layer's porosity is {:.4f} after {:.3g} s under the "
-                    "surcharge ({:.4g} Pa; limit {:.4f}: compaction_porosity, or target + "
-                    "porosity_tolerance); raise target_porosity or compaction_porosity, "
-                    "surcharge_pressure or max_compaction_time, or lower "
-                    "preparation_friction",
-                    porosity, spec.max_compaction_time, spec.surcharge_pressure, limit));
+                    "surcharge ({:.4g} Pa; compaction ended: {}; limit {:.4f}: "
+                    "compaction_porosity, or target + porosity_tolerance); raise "
+                    "target_porosity or compaction_porosity, surcharge_pressure or "
+                    "max_compaction_time, or lower preparation_friction",
+                    porosity, out.compaction_time, spec.surcharge_pressure,
+                    out.compaction_end, limit));
   }
   SetAggregateFriction(world, spec, spec.aggregate.friction);
   Settle(world, kAggregateGroup | kGeogridGroup, spec.settle_speed, spec.max_settle_time,

@@ -22,10 +22,14 @@
 //              1–2 shifted up 135 mm because pouring onto the geogrid was slow in PFC with its
 //              small time step; with selective mass scaling (below) pouring them is as fast, and
 //              gives lifts 3–4 their own packing.
-//   compaction the surcharge placed on the top lift and kept until the layer's porosity is at
-//              most target_porosity + porosity_tolerance (else PreparationError, with the
-//              porosity reached), then parked; the specimen settles until particle speeds are
-//              below settle_speed.
+//   compaction the surcharge placed on the top lift and kept until refusal (the porosity stops
+//              falling: compaction_monitor.h) or until compaction_porosity; the layer must then be
+//              at most target_porosity + porosity_tolerance (else PreparationError, with the
+//              porosity reached); the surcharge is parked and the specimen settles until
+//              particle speeds are below settle_speed. Compacting only while the layer is above
+//              target + tolerance (compact_to_refusal = false, the thesis's rule read literally)
+//              skipped the compaction of lifts 3–4 whenever the pour was already that dense,
+//              and left the layer loose over the geogrid (README, "compacted").
 // Preparation friction: lifts are poured and compacted with friction `preparation_friction`
 // (0.1) and the aggregate's own friction is restored before the final settling — the usual way
 // to reach a dense state in DEM without changing the particles (e.g. Thornton 2000; Yade's
@@ -91,10 +95,25 @@ struct SpecimenSpec {
   std::int64_t max_particles = 200'000;  // a sieve sample needing more is refused
   double layer_thickness = 0.250;        // [m] (thesis: 250 mm)
   double target_porosity = 0.40;         // of the whole layer, sets the particle counts [-]
-  double porosity_tolerance = 0.01;      // compaction ends at target + tolerance [-]
-  // Compaction ends at this porosity instead (0: target + tolerance) [-]. Lower than both
-  // cases' poured porosity, it brings a stabilized specimen and its twin to the same density.
+  double porosity_tolerance = 0.01;      // the prepared layer is at most target + this [-]
+  // After the last lift the surcharge compacts the layer (study/cyclic/compaction_monitor.h):
+  //  - compact_to_refusal (default): always, until the porosity fell by less than
+  //    refusal_porosity_change over refusal_window (the same compactive effort for a stabilized
+  //    specimen and its twin), or until compaction_porosity when that is set;
+  //  - otherwise only while the porosity is above target + tolerance (the thesis's rule; the
+  //    behaviour before refusal existed), or above compaction_porosity when that is set.
+  // A layer still above target + tolerance (or compaction_porosity) at the end is a
+  // PreparationError.
+  bool compact_to_refusal = true;
+  double refusal_porosity_change = 5e-4;  // [-]
+  double refusal_window = 0.05;           // simulated, surcharge resting [s]
+  // Compaction ends at this porosity (0: none; refusal, or target + tolerance) [-]. Lower than
+  // both cases' poured porosity, it brings a stabilized specimen and its twin to one density.
   double compaction_porosity = 0.0;
+  // Compaction to refusal also ends at this porosity if it gets there first (0: none) [-]; not
+  // a requirement. The twin of a stabilized specimen gets the porosity the stabilized one's
+  // compaction ended at (cyclic_plate_test: twin_compaction "same_porosity").
+  double compaction_stop_porosity = 0.0;
   int periods_x = 6;                     // box: periods_x × a along x ...
   int periods_y = 3;                     // ... and periods_y × a√3 along y
   int lifts = 4;
@@ -156,6 +175,13 @@ struct PreparedSpecimen {
   double simulated_time = 0.0;     // preparation [s]
   double wall_seconds = 0.0;       // preparation, this process (0 when loaded) [s]
   double prepared_wall_seconds = 0.0;  // wall time when it was prepared [s]
+  // The final compaction: the layer's porosity before it, the simulated time under the
+  // surcharge (0: not compacted), and how it ended ("refusal", "porosity reached", "time limit",
+  // "not needed"; "" in specimens cached before this was recorded).
+  double porosity_before_compaction = 0.0;
+  double porosity_after_compaction = 0.0;  // before the final settling
+  double compaction_time = 0.0;  // [s]
+  std::string compaction_end;
   bool from_cache = false;
   std::string snapshot_path;  // the HDF5 specimen file; "" when not cached
 };

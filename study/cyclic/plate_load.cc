@@ -74,6 +74,9 @@ void PlateTestOptions::Validate(const std::string& path, double box_x, double bo
                      "harder than its weight at rest, so the cycle would never end",
                      FormatNumber(plate_weight)));
   }
+  if (!(plate_inertia_scale > 0.0 && plate_inertia_scale <= 1.0)) {
+    fail("plate_inertia_scale", plate_inertia_scale, "must be in (0, 1]");
+  }
   if (cycles < 1) fail("cycles", cycles, "must be >= 1");
   if (!(first_drop_height >= 0.0)) fail("first_drop_height", first_drop_height, "must be >= 0 [m]");
   if (!(redrop_gap >= 0.0)) fail("redrop_gap", redrop_gap, "must be >= 0 [m]");
@@ -104,11 +107,18 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
       world, clumps::LoadingPlate(options.plate_diameter, options.plate_pebble_radius));
   plate_spec.material = kSteelMaterial;
   plate_spec.groups = kPlateGroup;
-  plate_spec.mass = result.plate_mass;
+  plate_spec.mass = result.plate_mass * options.plate_inertia_scale;
   plate_spec.position = {cx, cy, d.upper.z - 2.0 * options.plate_pebble_radius};
   const ClumpId plate = world.AddClump(plate_spec);
   const Quat flat = world.clumps().orientation[plate];
   if (options.guided) world.SetClumpFreeDofs(plate, kClumpMoveZ);
+  // Gravity pulls on the plate's (scaled) mass; the rest of its weight is applied (exactly
+  // nothing at scale 1, so that the default run is the one it always was).
+  const double gravity_weight = plate_spec.mass * kGravity;
+  const Vec3 weight_top_up = options.plate_inertia_scale == 1.0
+                                 ? Vec3{}
+                                 : Vec3{0.0, 0.0, -(options.plate_weight - gravity_weight)};
+  world.SetClumpAppliedForce(plate, weight_top_up);
   world.Prepare();
   const std::int64_t step0 = world.step_count();
   const double t0 = world.time();
@@ -174,7 +184,7 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
     // nothing. Lifting it off in one step would release the layer's elastic energy at once and
     // shoot the top particles out at metres per second (a fine sphere under a 5 kN contact at
     // kn = 2e7 N/m leaves at about 17 m/s).
-    world.SetClumpAppliedForce(plate, Vec3{0.0, 0.0, result.plate_mass * kGravity});
+    world.SetClumpAppliedForce(plate, Vec3{0.0, 0.0, gravity_weight});
     const double unload_start = world.time();
     while (world.time() - unload_start < options.max_cycle_time) {
       world.SetClumpVelocity(plate, Vec3{0.0, 0.0, options.unload_speed});
@@ -187,7 +197,7 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
       if (world.clumps().contact_force[plate].z <= options.seating_force) break;
     }
     seated = options.seating_force > 0.0 && result.ok;
-    world.SetClumpAppliedForce(plate, Vec3{});
+    world.SetClumpAppliedForce(plate, weight_top_up);
     if (!result.ok) break;
     r.duration = world.time() - cycle_start;
     r.porosity_profile =

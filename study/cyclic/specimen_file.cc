@@ -4,7 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
+#include <thread>
 #include <vector>
 
 #include "study/store/hdf5_util.h"
@@ -15,9 +17,12 @@ namespace {
 
 constexpr const char* kFormat = "interlock-specimen-1";
 
-// The engine writes and reads snapshots by path; the bytes go through a private temporary file.
+// The engine writes and reads snapshots by path; the bytes go through a private temporary file,
+// private to the thread too: a study's --jobs may prepare the same specimen (one gradation and
+// seed under two loading options) on two threads of one process at once.
 std::string TemporaryName(const std::string& path, const char* what) {
-  return path + "." + what + "." + std::to_string(::getpid()) + ".tmp";
+  return path + "." + what + "." + std::to_string(::getpid()) + "-" +
+         std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id())) + ".tmp";
 }
 
 }  // namespace

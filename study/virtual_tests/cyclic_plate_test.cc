@@ -33,6 +33,9 @@ struct CyclicOptions {
   double loading_inertia_scale = 0.0;  // geogrid inertia scale while loading; 0: preparation's
   double aggregate_loading_inertia_scale = 1.0;  // aggregate inertia scale while loading
   bool geogrid_inert_while_loading = false;  // the sheet stays but touches nothing (diagnostic)
+  // The twin's compaction: to the porosity the stabilized specimen's compaction ended at (the
+  // thesis's rule, one target porosity for both cases), or to its own refusal (the same effort).
+  bool twin_same_porosity = true;
   design_methods::GiroudHanInput giroud_han;  // load and radius filled from the plate
 };
 
@@ -120,6 +123,13 @@ CyclicOptions Read(const nlohmann::json& p, const std::string& pointer,
   s.max_particles = r.Integer("max_particles", 200'000, 1, 100'000'000);
   s.stabilized = r.Boolean("stabilized", true);
   o.twin = r.Boolean("twin", false);
+  {
+    const std::string mode = r.String("twin_compaction", "same_porosity");
+    if (mode != "same_porosity" && mode != "same_effort") {
+      r.Issue("twin_compaction", "\"" + mode + "\"", "must be \"same_porosity\" or \"same_effort\"");
+    }
+    o.twin_same_porosity = mode != "same_effort";
+  }
   if (o.twin && !s.stabilized) {
     r.Issue("twin", "true", "needs stabilized = true (the twin is the unstabilized case)");
   }
@@ -128,6 +138,10 @@ CyclicOptions Read(const nlohmann::json& p, const std::string& pointer,
   s.target_porosity = r.Number("target_porosity", s.target_porosity, 0.2, 0.7, true);
   s.porosity_tolerance = r.Number("porosity_tolerance", s.porosity_tolerance, 0.0, 0.2);
   s.compaction_porosity = r.Number("compaction_porosity", 0.0, 0.0, 0.7);
+  s.compact_to_refusal = r.Boolean("compact_to_refusal", s.compact_to_refusal);
+  s.refusal_porosity_change =
+      r.Number("refusal_porosity_change", s.refusal_porosity_change, 0.0, 0.1, true);
+  s.refusal_window = r.Positive("refusal_window", s.refusal_window, 1000.0);
   s.periods_x = r.Integer("periods_x", s.periods_x, 1, 1000);
   s.periods_y = r.Integer("periods_y", s.periods_y, 1, 1000);
   s.lifts = r.Integer("lifts", s.lifts, 2, 20);
@@ -161,6 +175,7 @@ CyclicOptions Read(const nlohmann::json& p, const std::string& pointer,
   l.plate_pebble_radius = r.Positive("plate_pebble_radius", l.plate_pebble_radius, 1.0);
   l.plate_weight = r.Positive("plate_weight", l.plate_weight, 1e9);
   l.stop_force = r.Positive("stop_force", l.stop_force, 1e9);
+  l.plate_inertia_scale = r.Number("plate_inertia_scale", l.plate_inertia_scale, 0.0, 1.0, true);
   l.first_drop_height = r.Number("first_drop_height", s.Dmax(), 0.0, 10.0);
   l.redrop_gap = r.Number("redrop_gap", l.redrop_gap, 0.0, 1.0);
   l.max_cycle_time = r.Positive("max_cycle_time", l.max_cycle_time, 100.0);
@@ -358,7 +373,8 @@ std::vector<std::string> CyclicPlateTest::Metrics() const {
           "rut_power_extrapolated", "rut_log_a", "rut_log_b", "rut_log_r2",
           "rut_log_extrapolated", "rut_unstabilized", "rut_unstabilized_power_extrapolated",
           "rut_unstabilized_log_extrapolated", "geogrid_benefit", "geogrid_benefit_extrapolated",
-          "plate_pressure", "peak_force_mean", "layer_porosity", "porosity_lift_1",
+          "plate_pressure", "peak_force_mean", "layer_porosity", "layer_porosity_unstabilized",
+          "porosity_before_compaction", "compaction_time", "porosity_lift_1",
           "porosity_lift_2", "porosity_lift_3", "porosity_lift_4", "surface_height",
           "coarse_count", "fine_count", "coarse_diameter", "fine_diameter", "geogrid_spheres",
           "geogrid_inertia_scale", "time_step", "bond_max_tension", "bond_max_compression",
@@ -400,7 +416,8 @@ std::map<std::string, double> CyclicPlateTest::Estimate(const nlohmann::json& pa
 std::string CyclicPlateTest::MetricUnavailable(const nlohmann::json& parameters,
                                                const std::string& metric) const {
   const bool twin_metric = metric.rfind("rut_unstabilized", 0) == 0 ||
-                           metric.rfind("geogrid_benefit", 0) == 0;
+                           metric.rfind("geogrid_benefit", 0) == 0 ||
+                          metric == "layer_porosity_unstabilized";
   const bool geogrid_metric = metric.rfind("bond_", 0) == 0 || metric == "broken_bonds" ||
                               metric == "particles_in_apertures";
   // The test's own reading of its parameters (defaults included); issues are Check()'s to report.
@@ -448,6 +465,10 @@ TestOutcome CyclicPlateTest::Run(const nlohmann::json& parameters, std::uint64_t
     out.metrics["cycles_run"] = static_cast<double>(t.cycles.size());
     out.metrics["plate_pressure"] = t.pressure;
     out.metrics["layer_porosity"] = sp.layer_porosity;
+    if (!sp.compaction_end.empty()) {  // recorded (specimens cached before this were not)
+      out.metrics["porosity_before_compaction"] = sp.porosity_before_compaction;
+      out.metrics["compaction_time"] = sp.compaction_time;
+    }
     for (const cy::LiftRecord& l : sp.lifts) {
       out.metrics[fmt::format("porosity_lift_{}", l.index)] = l.porosity;
     }
@@ -523,6 +544,18 @@ TestOutcome CyclicPlateTest::Run(const nlohmann::json& parameters, std::uint64_t
     if (o.twin && t.ok) {
       cy::SpecimenSpec bare = o.specimen;
       bare.stabilized = false;
+      // One target porosity for both cases (thesis §5.3.2): the twin compacts to where the
+      // stabilized specimen's compaction to refusal ended. A set compaction_porosity or
+      // compact_to_refusal = false applies to both cases as it stands.
+      // (A specimen cached before porosity_after_compaction was recorded gives its settled
+      // porosity, which the final settling raises by up to 0.002.)
+      if (o.twin_same_porosity && bare.compact_to_refusal && bare.compaction_porosity == 0.0 &&
+          sp.compaction_time > 0.0) {
+        // A stop, not a requirement: a twin that refuses above it keeps its refusal porosity.
+        bare.compaction_stop_porosity = sp.porosity_after_compaction > 0.0
+                                            ? sp.porosity_after_compaction
+                                            : sp.layer_porosity;
+      }
       CaseResult twin = RunCase(o, bare, seed, cache, run_key);
       TimeSeries rut_u = Series("rut_unstabilized_vs_cycle", "cycle", "rut [m]");
       rut_u.x = twin.cycles;
@@ -531,6 +564,7 @@ TestOutcome CyclicPlateTest::Run(const nlohmann::json& parameters, std::uint64_t
       ReportFits(twin.cycles, twin.rut, o, "rut_unstabilized", out);
       out.metrics["loading_seconds"] += twin.test.wall_seconds;
       out.metrics["preparation_seconds"] += twin.specimen.prepared_wall_seconds;
+      out.metrics["layer_porosity_unstabilized"] = twin.specimen.layer_porosity;
       if (!twin.test.ok) {
         message = "unstabilized twin: " + twin.test.message;
         out.status = EvaluationStatus::kFailed;

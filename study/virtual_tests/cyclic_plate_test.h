@@ -19,6 +19,9 @@
 //   stabilized           with the geogrid (true)
 //   twin                 also run the same gradation and seed without the geogrid, from the
 //                        identical lower lifts, and report the benefit (false)
+//   twin_compaction      "same_porosity" (the twin compacts to the porosity at which the
+//                        stabilized specimen's compaction to refusal ended: the thesis's one
+//                        target porosity for both) or "same_effort" (each to its own refusal)
 //   geogrid_inertia_scale  selective mass scaling of the geogrid (0: automatic)
 //   geogrid_loading_inertia_scale  another scale for the loading only (0: the same), to check on
 //                        one prepared specimen that the scaling does not change the rut
@@ -29,7 +32,10 @@
 //                        contacts with stones and plate carry nothing — the stabilized
 //                        specimen's packing without its reinforcement
 // Specimen: layer_thickness (0.25), target_porosity (0.40), porosity_tolerance (0.01),
-//   compaction_porosity (0: the surcharge compacts to target + tolerance; else to this),
+//   compact_to_refusal (true: after the last lift the surcharge compacts the layer until its
+//   porosity fell less than refusal_porosity_change (5e-4) over refusal_window (0.05 s);
+//   false: only while above target + tolerance), compaction_porosity (0: none; else the
+//   compaction ends there, and must get there),
 //   periods_x (6), periods_y (3) (TX190L: 0.36 m × 0.312 m), lifts (4), geogrid_lift (2),
 //   aggregate {density 2650, normal_stiffness 2e7, shear_stiffness kn/2, friction 0.7,
 //   normal_damping 0.3}, subgrade_stiffness (4.9e6), subgrade_friction (0.5),
@@ -37,6 +43,7 @@
 //   surcharge_pressure (1e4), settle_speed (0.005, rms), max_settle_time (1.5),
 //   max_compaction_time (3), time_step_safety (0.3)
 // Loading: cycles (500), plate_diameter (0.3), plate_weight (5e4), stop_force (4e4),
+//   plate_inertia_scale (1: the plate's inertial mass × this, its weight kept; a check),
 //   first_drop_height (Dmax), redrop_gap (5e-4), max_cycle_time (0.5), porosity_slice (0.025),
 //   guided_plate (true: the plate moves only vertically; false: the thesis's free clump),
 //   unload_speed (0.05: the plate is raised at this speed after each loading until free),
@@ -56,9 +63,10 @@
 //
 // Metrics: rut [m] (at the last cycle run), cycles_run, rut_power_a [m], rut_power_b,
 // rut_power_r2, rut_power_extrapolated [m] (at extrapolate_to), rut_log_a [m], rut_log_b [m],
-// rut_log_r2, rut_log_extrapolated [m]; twin only: rut_unstabilized [m],
+// rut_log_r2, rut_log_extrapolated [m]; twin only: rut_unstabilized [m], layer_porosity_unstabilized,
 // rut_unstabilized_power_extrapolated [m], geogrid_benefit (1 − rut / rut_unstabilized),
 // geogrid_benefit_extrapolated; plate_pressure [Pa], peak_force_mean [N], layer_porosity,
+// porosity_before_compaction, compaction_time [s] (simulated, under the surcharge),
 // porosity_lift_1 … porosity_lift_N, surface_height [m], coarse_count, fine_count,
 // coarse_diameter [m], fine_diameter [m], geogrid_spheres, geogrid_inertia_scale, time_step [s],
 // bond_max_tension [N], bond_max_compression [N], broken_bonds, particles_in_apertures,

@@ -2,6 +2,7 @@
 # checks (seconds) — and, under the `long` label, a whole small specimen prepared and loaded.
 add_executable(cyclic_tests
   rut_fit_test.cc
+  compaction_monitor_test.cc
   layer_metrics_test.cc
   cyclic_plate_check_test.cc
   cyclic_plate_estimate_test.cc

@@ -88,7 +88,21 @@ TEST(CyclicPlateCheck, MassScalingAndBondFailureOptions) {
                     "/test/parameters/geogrid/bond_bending_yield_stress", "must be in"));
   EXPECT_TRUE(Names(CheckOf({{"compaction_porosity", 0.1}}), "/test/parameters/compaction_porosity",
                     "must be 0"));
+  EXPECT_TRUE(Names(CheckOf({{"twin", true}, {"twin_compaction", "equal"}}),
+                    "/test/parameters/twin_compaction", "\"same_porosity\" or \"same_effort\""));
+  EXPECT_TRUE(Names(CheckOf({{"plate_inertia_scale", 0.0}}), "/test/parameters/plate_inertia_scale",
+                    "must be in"));
+  EXPECT_TRUE(Names(CheckOf({{"plate_inertia_scale", 2.0}}), "/test/parameters/plate_inertia_scale",
+                    "must be in"));
+  EXPECT_TRUE(Names(CheckOf({{"refusal_porosity_change", 0.0}}),
+                    "/test/parameters/refusal_porosity_change", "must be in"));
+  EXPECT_TRUE(Names(CheckOf({{"refusal_window", 5.0}}), "/test/parameters/refusal_window",
+                    "max_compaction_time"));
+  EXPECT_TRUE(Names(CheckOf({{"compact_to_refusal", 1}}), "/test/parameters/compact_to_refusal",
+                    "true or false"));
   const auto fine = CheckOf({{"aggregate_loading_inertia_scale", 4.0}, {"compaction_porosity", 0.37},
+                             {"compact_to_refusal", false}, {"refusal_window", 0.1},
+                             {"plate_inertia_scale", 0.25}, {"twin_compaction", "same_effort"},
                              {"geogrid", {{"bond_moment_contribution", 1.0},
                                           {"bond_bending_yield_stress", 0.0}}}});
   EXPECT_TRUE(fine.empty()) << All(fine);

@@ -1,9 +1,9 @@
 // A whole cyclic plate test on a reduced specimen (long label: minutes): two lifts of BM50 in the
 // TX190L box, a geogrid on lift 1, a few cycles. Checks what must hold whatever the numbers:
-// the preparation reaches its porosity, the specimen is cached and reused bit for bit, the plate
-// reaches the stop force every cycle and the rut never decreases by more than the elastic
-// rebound, the unstabilized twin starts from the same lower lift, and a sheet made inert carries
-// nothing.
+// the preparation compacts to refusal and the twin to the same porosity, the specimen is cached
+// and reused bit for bit, the plate reaches the stop force every cycle and the rut never
+// decreases by more than the elastic rebound, the unstabilized twin starts from the same lower
+// lift, and a sheet made inert carries nothing.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -29,6 +29,11 @@ TEST(CyclicPlateRun, ReducedSpecimenEndToEnd) {
   const auto& m = first.metrics;
   EXPECT_EQ(m.at("cycles_run"), 4.0);
   EXPECT_LE(m.at("layer_porosity"), 0.41);
+  // Compacted to refusal under the surcharge, and the twin to the same porosity (or denser,
+  // where it was poured denser than that): one target porosity for both cases.
+  EXPECT_GT(m.at("compaction_time"), 0.0);
+  EXPECT_LT(m.at("layer_porosity"), m.at("porosity_before_compaction"));
+  EXPECT_LE(m.at("layer_porosity_unstabilized"), m.at("layer_porosity") + 0.003);
   EXPECT_GT(m.at("rut"), 0.0);
   EXPECT_GT(m.at("rut_unstabilized"), 0.0);
   EXPECT_GT(m.at("geogrid_spheres"), 3000.0);

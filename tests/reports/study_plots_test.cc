@@ -14,30 +14,10 @@
 #include "study/config/config_file.h"
 #include "study/config/study_parser.h"
 #include "study/store/result_store.h"
+#include "tests/reports/report_store_util.h"
 
 namespace interlock {
 namespace {
-
-std::string StoreWith(const std::string& name, const std::string& config, EvaluationRecord record) {
-  const std::string dir = (std::filesystem::temp_directory_path() /
-                           ("interlock-plots-" + name + "-" + std::to_string(::getpid()))).string();
-  std::filesystem::remove_all(dir);
-  Provenance p;
-  p.program_version = "test";
-  p.started = "2026-12-13T00:00:00Z";
-  auto store = ResultStore::Open(dir, config, name, p, OpenMode::kCreate);
-  const std::int64_t index = store->Append(std::move(record)).index;
-  store->SetBest(index);
-  store->Finish("2026-12-13T00:00:01Z");
-  return dir;
-}
-
-bool Contains(const std::string& path, const std::string& text) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str().find(text) != std::string::npos;
-}
 
 TEST(StudyPlots, HeapProfileWithTheFittedSlope) {
   EvaluationRecord r;

@@ -93,6 +93,32 @@ TEST(OptimizeStages, PrerunConstraintSkipsPointsAndConfirmationRunsTheBest) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(OptimizeStages, AReferenceThatBeatsTheBestIsPointedOut) {
+  // The reference sits on the sphere's minimum, which the search gets near but not onto.
+  std::string text = kBudgeted;
+  text.replace(text.find("\"x0\": 1.0, \"x1\": 1.0"), 20, "\"x0\": 0.0, \"x1\": 0.0");
+  const std::string dir = TempDir("reference-wins");
+  const StudyOutcome out = RunText(text, dir);
+  const auto store = ResultStore::OpenReadOnly(out.store_path);
+  WriteReportTables(*store, dir + "/report");
+  std::ifstream md(dir + "/report/optimization.md");
+  std::stringstream report;
+  report << md.rdbuf();
+  EXPECT_NE(report.str().find("**Reference corner (evaluation"), std::string::npos) << report.str();
+  EXPECT_NE(report.str().find("did better than the best candidate"), std::string::npos);
+  // ... and not where the reference is worse (the corner at (1, 1) of the test above).
+  const std::string dir2 = TempDir("reference-loses");
+  const StudyOutcome out2 = RunText(kBudgeted, dir2);
+  const auto store2 = ResultStore::OpenReadOnly(out2.store_path);
+  WriteReportTables(*store2, dir2 + "/report");
+  std::ifstream md2(dir2 + "/report/optimization.md");
+  std::stringstream report2;
+  report2 << md2.rdbuf();
+  EXPECT_EQ(report2.str().find("did better than the best candidate"), std::string::npos);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(dir2);
+}
+
 TEST(OptimizeStages, NoFeasibleDesignIsRefusedBeforeAnyRun) {
   std::string text = kBudgeted;
   text.replace(text.find("\"upper\": 1.5"), 12, "\"upper\": 0.1");
