@@ -575,7 +575,6 @@ PreparedSpecimen PrepareSpecimen(const SpecimenSpec& spec, std::uint64_t seed,
   double porosity = LayerPorosity(world, SurfaceHeight(world, kAggregateGroup, column));
   out.porosity_before_compaction = porosity;
   out.compaction_end = "not needed";
-  CompactionState state = CompactionState::kCompacting;
   // To refusal the surcharge always goes on (unless the layer is already at its stop porosity);
   // to a porosity only while the layer is above it.
   const bool to_refusal = spec.compact_to_refusal && !own;
@@ -593,6 +592,7 @@ PreparedSpecimen PrepareSpecimen(const SpecimenSpec& spec, std::uint64_t seed,
     const double weight = spec.surcharge_pressure * spec.BoxX() * spec.BoxY();
     const auto chunk = std::max<std::int64_t>(1, std::llround(kCheckInterval / world.time_step()));
     const double t0 = world.time();
+    CompactionState state = CompactionState::kCompacting;
     while (state == CompactionState::kCompacting &&
            world.time() - t0 < spec.max_compaction_time) {
       Check(world.Run(chunk), "compaction under the surcharge");

@@ -44,6 +44,15 @@ const char* kBudgeted = R"({
               "references": [{"name": "corner", "values": {"x0": 1.0, "x1": 1.0}}]}
 })";
 
+// Writes the report tables of `store` into dir/report and returns optimization.md's text.
+std::string OptimizationReport(const ResultStore& store, const std::string& dir) {
+  WriteReportTables(store, dir + "/report");
+  std::ifstream md(dir + "/report/optimization.md");
+  std::stringstream text;
+  text << md.rdbuf();
+  return text.str();
+}
+
 TEST(OptimizeStages, PrerunConstraintSkipsPointsAndConfirmationRunsTheBest) {
   const std::string dir = TempDir("budget");
   const StudyOutcome out = RunText(kBudgeted, dir);
@@ -77,15 +86,14 @@ TEST(OptimizeStages, PrerunConstraintSkipsPointsAndConfirmationRunsTheBest) {
   EXPECT_EQ(best.phase, "confirm");
   EXPECT_EQ(out.best_index, best.index);
   EXPECT_LT(best.objective, 1e-3);
-  // The report says which figures came from which fidelity.
-  WriteReportTables(*store, dir + "/report");
-  std::ifstream md(dir + "/report/optimization.md");
-  std::stringstream text;
-  text << md.rdbuf();
-  EXPECT_NE(text.str().find("confirmation (4 replicate(s))"), std::string::npos) << text.str();
-  EXPECT_NE(text.str().find("screening (2 replicate(s))"), std::string::npos);
-  EXPECT_NE(text.str().find("corner"), std::string::npos);
-  EXPECT_NE(text.str().find("skipped: not run"), std::string::npos);
+  // The report says which figures came from which fidelity; the corner reference (2.0) is
+  // worse than the best, so no warning about it.
+  const std::string report = OptimizationReport(*store, dir);
+  EXPECT_NE(report.find("confirmation (4 replicate(s))"), std::string::npos) << report;
+  EXPECT_NE(report.find("screening (2 replicate(s))"), std::string::npos);
+  EXPECT_NE(report.find("corner"), std::string::npos);
+  EXPECT_NE(report.find("skipped: not run"), std::string::npos);
+  EXPECT_EQ(report.find("did better than the best candidate"), std::string::npos);
   // Resumed, every evaluation (skipped ones too) is answered from the store.
   const StudyOutcome again = RunText(kBudgeted, dir, OpenMode::kResume);
   EXPECT_EQ(again.computed, 0);
@@ -100,23 +108,10 @@ TEST(OptimizeStages, AReferenceThatBeatsTheBestIsPointedOut) {
   const std::string dir = TempDir("reference-wins");
   const StudyOutcome out = RunText(text, dir);
   const auto store = ResultStore::OpenReadOnly(out.store_path);
-  WriteReportTables(*store, dir + "/report");
-  std::ifstream md(dir + "/report/optimization.md");
-  std::stringstream report;
-  report << md.rdbuf();
-  EXPECT_NE(report.str().find("**Reference corner (evaluation"), std::string::npos) << report.str();
-  EXPECT_NE(report.str().find("did better than the best candidate"), std::string::npos);
-  // ... and not where the reference is worse (the corner at (1, 1) of the test above).
-  const std::string dir2 = TempDir("reference-loses");
-  const StudyOutcome out2 = RunText(kBudgeted, dir2);
-  const auto store2 = ResultStore::OpenReadOnly(out2.store_path);
-  WriteReportTables(*store2, dir2 + "/report");
-  std::ifstream md2(dir2 + "/report/optimization.md");
-  std::stringstream report2;
-  report2 << md2.rdbuf();
-  EXPECT_EQ(report2.str().find("did better than the best candidate"), std::string::npos);
+  const std::string report = OptimizationReport(*store, dir);
+  EXPECT_NE(report.find("**Reference corner (evaluation"), std::string::npos) << report;
+  EXPECT_NE(report.find("did better than the best candidate"), std::string::npos);
   std::filesystem::remove_all(dir);
-  std::filesystem::remove_all(dir2);
 }
 
 TEST(OptimizeStages, NoFeasibleDesignIsRefusedBeforeAnyRun) {
