@@ -6,6 +6,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 add_library(interlock_reports
   tables.cc
   cyclic_table.cc
+  fidelity_check.cc
   record_stats.cc
   optimization_report.cc
   study_plots.cc
@@ -14,5 +15,5 @@ add_library(interlock_reports
   plots/specimen_render.cc
 )
 target_include_directories(interlock_reports PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(interlock_reports PUBLIC interlock_store interlock_config fmt::fmt
+target_link_libraries(interlock_reports PUBLIC interlock_store interlock_config interlock_rut_fit fmt::fmt
                       PRIVATE Eigen3::Eigen PkgConfig::CAIRO)

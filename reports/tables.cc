@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "reports/cyclic_table.h"
+#include "reports/fidelity_check.h"
 #include "reports/html_report.h"
 #include "reports/optimization_report.h"
 #include "reports/study_plots.h"
@@ -198,6 +199,7 @@ ReportFiles WriteReportTables(const ResultStore& store, const std::string& direc
   }
   if (have_spec && spec.test.name == "cyclic_plate") {
     WriteCyclicTable(store, spec, directory, result);
+    WriteFidelityCheck(store, spec, directory, result);
   }
   if (have_spec && spec.kind == StudyKind::kOptimize) {
     WriteOptimizationReport(store, spec, directory, result);

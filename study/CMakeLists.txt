@@ -7,6 +7,10 @@ file(READ ${INTERLOCK_DEFAULT_STUDY_FILE} INTERLOCK_DEFAULT_STUDY)
 configure_file(cli/default_study_text.h.in
                ${PROJECT_BINARY_DIR}/generated/study/cli/default_study_text.h @ONLY)
 
+# The rut-curve fits are plain numerics, shared with the reports (reports/fidelity_check.cc).
+add_library(interlock_rut_fit STATIC cyclic/rut_fit.cc)
+target_include_directories(interlock_rut_fit PUBLIC ${PROJECT_SOURCE_DIR})
+
 add_library(interlock_study
   scenes/pour_periodic.cc
   scenes/settle_demo.cc
@@ -22,11 +26,11 @@ add_library(interlock_study
   virtual_tests/cyclic_plate_test.cc
   cyclic/layer_metrics.cc
   cyclic/compaction_monitor.cc
+  cyclic/settled_porosity_match.cc
   cyclic/layer_specimen.cc
   cyclic/plate_load.cc
   cyclic/world_frame.cc
   design_methods/giroud_han.cc
-  cyclic/rut_fit.cc
   cyclic/specimen_file.cc
   metrics/heap_surface.cc
   runner/progress.cc
@@ -36,7 +40,7 @@ add_library(interlock_study
 )
 target_include_directories(interlock_study PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(interlock_study PUBLIC interlock_engine interlock_config interlock_store
-                      interlock_optimizers fmt::fmt)
+                      interlock_optimizers interlock_rut_fit fmt::fmt)
 # Component libraries built from their own folders when present.
 foreach(component interlock_geogrid interlock_clumps interlock_morphology interlock_gradation)
   if(TARGET ${component})

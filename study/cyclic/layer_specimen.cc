@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +14,7 @@
 #include "study/clumps/clump_template.h"
 #include "study/cyclic/compaction_monitor.h"
 #include "study/cyclic/layer_metrics.h"
+#include "study/cyclic/settled_porosity_match.h"
 #include "study/cyclic/specimen_file.h"
 #include "study/geogrid/install_geogrid.h"
 #include "study/geogrid/tx_geogrid.h"
@@ -273,7 +275,12 @@ std::string PreparedKey(const SpecimenSpec& s, std::uint64_t seed) {
   // specimen is the same bits with or without refusal watching; refused, there is none).
   if (s.compact_to_refusal && s.compaction_porosity == 0.0) {
     key += fmt::format("|refusal {} {}", Hex(s.refusal_porosity_change), Hex(s.refusal_window));
-    if (s.compaction_stop_porosity > 0.0) key += "|stop " + Hex(s.compaction_stop_porosity);
+    if (s.settled_porosity_target > 0.0) {
+      key += fmt::format("|settled {} {} {}", Hex(s.settled_porosity_target),
+                         Hex(s.settled_porosity_tolerance), s.settled_porosity_tries);
+    } else if (s.compaction_stop_porosity > 0.0) {
+      key += "|stop " + Hex(s.compaction_stop_porosity);
+    }
   }
   if (s.stabilized) {
     const GeogridSpecimen& g = s.geogrid;
@@ -315,7 +322,9 @@ nlohmann::json RecordJson(const PreparedSpecimen& p) {
           {"porosity_before_compaction", p.porosity_before_compaction},
           {"porosity_after_compaction", p.porosity_after_compaction},
           {"compaction_time", p.compaction_time},
-          {"compaction_end", p.compaction_end}};
+          {"compaction_end", p.compaction_end},
+          {"compaction_tries", p.compaction_tries},
+          {"settled_match", p.settled_match}};
 }
 
 void ReadRecord(const nlohmann::json& j, PreparedSpecimen& p) {
@@ -346,6 +355,8 @@ void ReadRecord(const nlohmann::json& j, PreparedSpecimen& p) {
   p.porosity_after_compaction = j.value("porosity_after_compaction", 0.0);
   p.compaction_time = j.value("compaction_time", 0.0);
   p.compaction_end = j.value("compaction_end", std::string());
+  p.compaction_tries = j.value("compaction_tries", 1);
+  p.settled_match = j.value("settled_match", std::string());
 }
 
 void SaveCached(const World& world, const nlohmann::json& record, const std::string& stem) {
@@ -385,6 +396,20 @@ void SpecimenSpec::Validate(const std::string& path) const {
   if (!(compaction_stop_porosity == 0.0 ||
         (compaction_stop_porosity > 0.2 && compaction_stop_porosity < 0.7))) {
     fail("compaction_stop_porosity", compaction_stop_porosity, "must be 0 (none) or in (0.2, 0.7)");
+  }
+  if (!(settled_porosity_target == 0.0 ||
+        (settled_porosity_target > 0.2 && settled_porosity_target < 0.7))) {
+    fail("settled_porosity_target", settled_porosity_target, "must be 0 (none) or in (0.2, 0.7)");
+  }
+  if (settled_porosity_target > 0.0 && (!compact_to_refusal || compaction_porosity > 0.0)) {
+    fail("settled_porosity_target", settled_porosity_target,
+         "needs compact_to_refusal = true and compaction_porosity = 0");
+  }
+  if (!(settled_porosity_tolerance > 0.0 && settled_porosity_tolerance < 0.05)) {
+    fail("settled_porosity_tolerance", settled_porosity_tolerance, "must be in (0, 0.05)");
+  }
+  if (settled_porosity_tries < 1 || settled_porosity_tries > 20) {
+    fail("settled_porosity_tries", settled_porosity_tries, "must be in [1, 20]");
   }
   if (!(refusal_porosity_change > 0.0 && refusal_porosity_change < 0.1)) {
     fail("refusal_porosity_change", refusal_porosity_change, "must be in (0, 0.1)");
@@ -572,60 +597,109 @@ PreparedSpecimen PrepareSpecimen(const SpecimenSpec& spec, std::uint64_t seed,
   const bool own = spec.compaction_porosity > 0.0;
   const double limit = own ? spec.compaction_porosity
                            : spec.target_porosity + spec.porosity_tolerance;
-  double porosity = LayerPorosity(world, SurfaceHeight(world, kAggregateGroup, column));
-  out.porosity_before_compaction = porosity;
-  out.compaction_end = "not needed";
+  out.porosity_before_compaction =
+      LayerPorosity(world, SurfaceHeight(world, kAggregateGroup, column));
   // To refusal the surcharge always goes on (unless the layer is already at its stop porosity);
   // to a porosity only while the layer is above it.
   const bool to_refusal = spec.compact_to_refusal && !own;
-  const bool at_stop = spec.compaction_stop_porosity > 0.0 && porosity <= spec.compaction_stop_porosity;
-  if (((to_refusal && !at_stop) || porosity > limit) && spec.surcharge_pressure > 0.0) {
-    CompactionRule rule;
-    // Without refusal the compaction stops at target + tolerance, as it always did.
-    rule.stop_porosity = to_refusal ? spec.compaction_stop_porosity : limit;
-    // Refusal also ends a compaction to a porosity it cannot reach (the error below says so).
-    rule.refusal_change = spec.compact_to_refusal ? spec.refusal_porosity_change : 0.0;
-    rule.refusal_window = spec.refusal_window;
-    CompactionMonitor monitor(rule);
-    PlaceSurcharge(world, out.surcharge, out.surcharge_orientation, spec, pebble);
-    world.Prepare();
-    const double weight = spec.surcharge_pressure * spec.BoxX() * spec.BoxY();
-    const auto chunk = std::max<std::int64_t>(1, std::llround(kCheckInterval / world.time_step()));
-    const double t0 = world.time();
-    CompactionState state = CompactionState::kCompacting;
-    while (state == CompactionState::kCompacting &&
-           world.time() - t0 < spec.max_compaction_time) {
-      Check(world.Run(chunk), "compaction under the surcharge");
-      porosity = LayerPorosity(world, SurfaceHeight(world, kAggregateGroup, column));
-      const bool resting = world.clumps().contact_force[out.surcharge].z >= 0.5 * weight;
-      state = monitor.Add(world.time(), porosity, resting);
-      say(fmt::format("compacting, porosity {:.4f}{}", porosity, resting ? "" : " (surcharge landing)"),
+  // One compaction, ending at or below `stop` (0: none) or by refusal, then the final settling.
+  const auto compact_and_settle = [&](double stop) {
+    SettledTry attempt;
+    attempt.stop_porosity = stop;
+    double porosity = out.porosity_before_compaction;
+    out.compaction_time = 0.0;
+    out.compaction_end = "not needed";
+    const bool at_stop = stop > 0.0 && porosity <= stop;
+    if (((to_refusal && !at_stop) || porosity > limit) && spec.surcharge_pressure > 0.0) {
+      attempt.compacted = true;
+      CompactionRule rule;
+      // Without refusal the compaction stops at target + tolerance, as it always did.
+      rule.stop_porosity = to_refusal ? stop : limit;
+      // Refusal also ends a compaction to a porosity it cannot reach (the error below says so).
+      rule.refusal_change = spec.compact_to_refusal ? spec.refusal_porosity_change : 0.0;
+      rule.refusal_window = spec.refusal_window;
+      CompactionMonitor monitor(rule);
+      PlaceSurcharge(world, out.surcharge, out.surcharge_orientation, spec, pebble);
+      world.Prepare();
+      const double weight = spec.surcharge_pressure * spec.BoxX() * spec.BoxY();
+      const auto chunk =
+          std::max<std::int64_t>(1, std::llround(kCheckInterval / world.time_step()));
+      const double t0 = world.time();
+      CompactionState state = CompactionState::kCompacting;
+      while (state == CompactionState::kCompacting &&
+             world.time() - t0 < spec.max_compaction_time) {
+        Check(world.Run(chunk), "compaction under the surcharge");
+        porosity = LayerPorosity(world, SurfaceHeight(world, kAggregateGroup, column));
+        const bool resting = world.clumps().contact_force[out.surcharge].z >= 0.5 * weight;
+        state = monitor.Add(world.time(), porosity, resting);
+        say(fmt::format("compacting, porosity {:.4f}{}", porosity,
+                        resting ? "" : " (surcharge landing)"),
+            world);
+      }
+      attempt.refused = state != CompactionState::kReached;
+      out.compaction_time = world.time() - t0;
+      out.compaction_end =
+          state == CompactionState::kCompacting ? "time limit" : ToString(state);
+      say(fmt::format("compaction ended ({}), porosity {:.4f} from {:.4f}", out.compaction_end,
+                      porosity, out.porosity_before_compaction),
           world);
+      ParkSurcharge(world, out.surcharge, out.surcharge_orientation, spec, pebble);
     }
-    out.compaction_time = world.time() - t0;
-    out.compaction_end =
-        state == CompactionState::kCompacting ? "time limit" : ToString(state);
-    say(fmt::format("compaction ended ({}), porosity {:.4f} from {:.4f}", out.compaction_end,
-                    porosity, out.porosity_before_compaction),
-        world);
-    ParkSurcharge(world, out.surcharge, out.surcharge_orientation, spec, pebble);
+    out.porosity_after_compaction = porosity;
+    if (porosity > limit) {
+      throw PreparationError(
+          own ? "/test/parameters/compaction_porosity" : "/test/parameters/target_porosity",
+          FormatNumber(own ? spec.compaction_porosity : spec.target_porosity),
+          fmt::format("not reached: the layer's porosity is {:.4f} after {:.3g} s under the "
+                      "surcharge ({:.4g} Pa; compaction ended: {}; limit {:.4f}: "
+                      "compaction_porosity, or target + porosity_tolerance); raise "
+                      "target_porosity or compaction_porosity, surcharge_pressure or "
+                      "max_compaction_time, or lower preparation_friction",
+                      porosity, out.compaction_time, spec.surcharge_pressure,
+                      out.compaction_end, limit));
+    }
+    SetAggregateFriction(world, spec, spec.aggregate.friction);
+    Settle(world, kAggregateGroup | kGeogridGroup, spec.settle_speed, spec.max_settle_time,
+           "final settling", log);
+    attempt.settled_porosity =
+        LayerPorosity(world, SurfaceHeight(world, kAggregateGroup, column));
+    return attempt;
+  };
+  if (to_refusal && spec.settled_porosity_target > 0.0) {
+    // A porosity at rest to match (settled_porosity_match.h): each try starts from the state
+    // before compaction, and the one closest to the target is kept.
+    const World before = world;
+    SettledPorosityMatch match(spec.settled_porosity_target, spec.settled_porosity_tolerance,
+                               spec.settled_porosity_tries, out.porosity_before_compaction);
+    double stop = match.FirstStop();
+    std::optional<World> best_world;
+    struct {
+      double time = 0.0, porosity_after = 0.0;
+      std::string end;
+    } best;  // the kept try's compaction record
+    for (;;) {
+      const SettledTry attempt = compact_and_settle(stop);
+      say(fmt::format("try {}: stop {:.4f}, settled {:.4f} (target {:.4f})", match.tries().size() + 1,
+                      stop, attempt.settled_porosity, spec.settled_porosity_target),
+          world);
+      const bool again = match.Add(attempt);
+      if (match.BestTry() + 1 == match.tries().size()) {
+        best_world = world;
+        best = {out.compaction_time, out.porosity_after_compaction, out.compaction_end};
+      }
+      if (!again) break;
+      stop = match.NextStop();
+      world = before;
+    }
+    world = std::move(*best_world);
+    out.compaction_time = best.time;
+    out.compaction_end = best.end;
+    out.porosity_after_compaction = best.porosity_after;
+    out.compaction_tries = static_cast<int>(match.tries().size());
+    out.settled_match = match.outcome();
+  } else {
+    compact_and_settle(to_refusal ? spec.compaction_stop_porosity : 0.0);
   }
-  out.porosity_after_compaction = porosity;
-  if (porosity > limit) {
-    throw PreparationError(
-        own ? "/test/parameters/compaction_porosity" : "/test/parameters/target_porosity",
-        FormatNumber(own ? spec.compaction_porosity : spec.target_porosity),
-        fmt::format("not reached: the layer's porosity is {:.4f} after {:.3g} s under the "
-                    "surcharge ({:.4g} Pa; compaction ended: {}; limit {:.4f}: "
-                    "compaction_porosity, or target + porosity_tolerance); raise "
-                    "target_porosity or compaction_porosity, surcharge_pressure or "
-                    "max_compaction_time, or lower preparation_friction",
-                    porosity, out.compaction_time, spec.surcharge_pressure,
-                    out.compaction_end, limit));
-  }
-  SetAggregateFriction(world, spec, spec.aggregate.friction);
-  Settle(world, kAggregateGroup | kGeogridGroup, spec.settle_speed, spec.max_settle_time,
-         "final settling", log);
 
   say("settled", world);
   out.surface_height = SurfaceHeight(world, kAggregateGroup, column);

@@ -114,6 +114,17 @@ struct SpecimenSpec {
   // a requirement. The twin of a stabilized specimen gets the porosity the stabilized one's
   // compaction ended at (cyclic_plate_test: twin_compaction "same_porosity").
   double compaction_stop_porosity = 0.0;
+  // The porosity the layer is to have at rest, after the final settling (0: none) [-]: the
+  // compaction and settling are redone from the state before compaction, with stop porosities
+  // proposed by SettledPorosityMatch (settled_porosity_match.h), until the settled porosity is
+  // within settled_porosity_tolerance, in at most settled_porosity_tries. Not a requirement: a
+  // layer poured denser, or refusing looser, keeps the closest it got. The twin of a stabilized
+  // specimen gets the stabilized one's settled porosity (twin_compaction "same_porosity").
+  // Replaces compaction_stop_porosity when set; needs compact_to_refusal and no
+  // compaction_porosity.
+  double settled_porosity_target = 0.0;
+  double settled_porosity_tolerance = 5e-4;  // [-]
+  int settled_porosity_tries = 4;
   int periods_x = 6;                     // box: periods_x × a along x ...
   int periods_y = 3;                     // ... and periods_y × a√3 along y
   int lifts = 4;
@@ -182,6 +193,10 @@ struct PreparedSpecimen {
   double porosity_after_compaction = 0.0;  // before the final settling
   double compaction_time = 0.0;  // [s]
   std::string compaction_end;
+  // With settled_porosity_target: how many compactions were tried and why the search ended
+  // (SettledPorosityMatch::outcome; "" without a target).
+  int compaction_tries = 1;
+  std::string settled_match;
   bool from_cache = false;
   std::string snapshot_path;  // the HDF5 specimen file; "" when not cached
 };

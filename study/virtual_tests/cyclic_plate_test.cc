@@ -142,6 +142,10 @@ CyclicOptions Read(const nlohmann::json& p, const std::string& pointer,
   s.refusal_porosity_change =
       r.Number("refusal_porosity_change", s.refusal_porosity_change, 0.0, 0.1, true);
   s.refusal_window = r.Positive("refusal_window", s.refusal_window, 1000.0);
+  s.settled_porosity_target = r.Number("settled_porosity_target", 0.0, 0.0, 0.7);
+  s.settled_porosity_tolerance =
+      r.Number("twin_porosity_tolerance", s.settled_porosity_tolerance, 0.0, 0.05, true);
+  s.settled_porosity_tries = r.Integer("twin_porosity_tries", s.settled_porosity_tries, 1, 20);
   s.periods_x = r.Integer("periods_x", s.periods_x, 1, 1000);
   s.periods_y = r.Integer("periods_y", s.periods_y, 1, 1000);
   s.lifts = r.Integer("lifts", s.lifts, 2, 20);
@@ -544,17 +548,13 @@ TestOutcome CyclicPlateTest::Run(const nlohmann::json& parameters, std::uint64_t
     if (o.twin && t.ok) {
       cy::SpecimenSpec bare = o.specimen;
       bare.stabilized = false;
-      // One target porosity for both cases (thesis §5.3.2): the twin compacts to where the
-      // stabilized specimen's compaction to refusal ended. A set compaction_porosity or
-      // compact_to_refusal = false applies to both cases as it stands.
-      // (A specimen cached before porosity_after_compaction was recorded gives its settled
-      // porosity, which the final settling raises by up to 0.002.)
+      // One target porosity for both cases (thesis §5.3.2): the twin is compacted so that at
+      // rest it has the stabilized specimen's settled porosity (settled_porosity_match.h). A
+      // set compaction_porosity or compact_to_refusal = false applies to both cases as it
+      // stands. Not a requirement: a twin that refuses looser keeps its refusal porosity.
       if (o.twin_same_porosity && bare.compact_to_refusal && bare.compaction_porosity == 0.0 &&
           sp.compaction_time > 0.0) {
-        // A stop, not a requirement: a twin that refuses above it keeps its refusal porosity.
-        bare.compaction_stop_porosity = sp.porosity_after_compaction > 0.0
-                                            ? sp.porosity_after_compaction
-                                            : sp.layer_porosity;
+        bare.settled_porosity_target = sp.layer_porosity;
       }
       CaseResult twin = RunCase(o, bare, seed, cache, run_key);
       TimeSeries rut_u = Series("rut_unstabilized_vs_cycle", "cycle", "rut [m]");
@@ -565,6 +565,7 @@ TestOutcome CyclicPlateTest::Run(const nlohmann::json& parameters, std::uint64_t
       out.metrics["loading_seconds"] += twin.test.wall_seconds;
       out.metrics["preparation_seconds"] += twin.specimen.prepared_wall_seconds;
       out.metrics["layer_porosity_unstabilized"] = twin.specimen.layer_porosity;
+      out.metrics["compaction_tries_unstabilized"] = twin.specimen.compaction_tries;
       if (!twin.test.ok) {
         message = "unstabilized twin: " + twin.test.message;
         out.status = EvaluationStatus::kFailed;

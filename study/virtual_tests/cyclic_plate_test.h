@@ -19,9 +19,11 @@
 //   stabilized           with the geogrid (true)
 //   twin                 also run the same gradation and seed without the geogrid, from the
 //                        identical lower lifts, and report the benefit (false)
-//   twin_compaction      "same_porosity" (the twin compacts to the porosity at which the
-//                        stabilized specimen's compaction to refusal ended: the thesis's one
-//                        target porosity for both) or "same_effort" (each to its own refusal)
+//   twin_compaction      "same_porosity" (the twin is compacted so that at rest it has the
+//                        stabilized specimen's settled porosity, within twin_porosity_tolerance
+//                        (5e-4), in at most twin_porosity_tries (4) compactions from the same
+//                        state: the thesis's one target porosity for both) or "same_effort"
+//                        (each to its own refusal)
 //   geogrid_inertia_scale  selective mass scaling of the geogrid (0: automatic)
 //   geogrid_loading_inertia_scale  another scale for the loading only (0: the same), to check on
 //                        one prepared specimen that the scaling does not change the rut
@@ -35,7 +37,10 @@
 //   compact_to_refusal (true: after the last lift the surcharge compacts the layer until its
 //   porosity fell less than refusal_porosity_change (5e-4) over refusal_window (0.05 s);
 //   false: only while above target + tolerance), compaction_porosity (0: none; else the
-//   compaction ends there, and must get there),
+//   compaction ends there, and must get there), settled_porosity_target (0: none; else the
+//   compaction to refusal is redone from the same state until the layer *at rest* has this
+//   porosity, as the same_porosity twin is: within twin_porosity_tolerance, in at most
+//   twin_porosity_tries, the closest kept; for preparing one case at chosen densities),
 //   periods_x (6), periods_y (3) (TX190L: 0.36 m × 0.312 m), lifts (4), geogrid_lift (2),
 //   aggregate {density 2650, normal_stiffness 2e7, shear_stiffness kn/2, friction 0.7,
 //   normal_damping 0.3}, subgrade_stiffness (4.9e6), subgrade_friction (0.5),

@@ -3,6 +3,7 @@
 add_executable(cyclic_tests
   rut_fit_test.cc
   compaction_monitor_test.cc
+  settled_porosity_match_test.cc
   layer_metrics_test.cc
   cyclic_plate_check_test.cc
   cyclic_plate_estimate_test.cc

@@ -100,9 +100,18 @@ TEST(CyclicPlateCheck, MassScalingAndBondFailureOptions) {
                     "max_compaction_time"));
   EXPECT_TRUE(Names(CheckOf({{"compact_to_refusal", 1}}), "/test/parameters/compact_to_refusal",
                     "true or false"));
+  EXPECT_TRUE(Names(CheckOf({{"settled_porosity_target", 0.37}, {"compaction_porosity", 0.37}}),
+                    "/test/parameters/settled_porosity_target", "compaction_porosity = 0"));
+  EXPECT_TRUE(Names(CheckOf({{"settled_porosity_target", 0.1}}),
+                    "/test/parameters/settled_porosity_target", "must be 0 (none) or in"));
+  EXPECT_TRUE(Names(CheckOf({{"twin_porosity_tolerance", 0.0}}),
+                    "/test/parameters/twin_porosity_tolerance", "must be in"));
+  EXPECT_TRUE(Names(CheckOf({{"twin_porosity_tries", 0}}), "/test/parameters/twin_porosity_tries",
+                    "must be"));
   const auto fine = CheckOf({{"aggregate_loading_inertia_scale", 4.0}, {"compaction_porosity", 0.37},
                              {"compact_to_refusal", false}, {"refusal_window", 0.1},
                              {"plate_inertia_scale", 0.25}, {"twin_compaction", "same_effort"},
+                             {"twin_porosity_tolerance", 1e-3}, {"twin_porosity_tries", 2},
                              {"geogrid", {{"bond_moment_contribution", 1.0},
                                           {"bond_bending_yield_stress", 0.0}}}});
   EXPECT_TRUE(fine.empty()) << All(fine);

@@ -1,6 +1,6 @@
 // A whole cyclic plate test on a reduced specimen (long label: minutes): two lifts of BM50 in the
 // TX190L box, a geogrid on lift 1, a few cycles. Checks what must hold whatever the numbers:
-// the preparation compacts to refusal and the twin to the same porosity, the specimen is cached
+// the preparation compacts to refusal and the twin to the same settled porosity, the specimen is cached
 // and reused bit for bit, the plate reaches the stop force every cycle and the rut never
 // decreases by more than the elastic rebound, the unstabilized twin starts from the same lower
 // lift, and a sheet made inert carries nothing.
@@ -29,11 +29,14 @@ TEST(CyclicPlateRun, ReducedSpecimenEndToEnd) {
   const auto& m = first.metrics;
   EXPECT_EQ(m.at("cycles_run"), 4.0);
   EXPECT_LE(m.at("layer_porosity"), 0.41);
-  // Compacted to refusal under the surcharge, and the twin to the same porosity (or denser,
-  // where it was poured denser than that): one target porosity for both cases.
+  // Compacted to refusal under the surcharge, and the twin to the same porosity at rest (or
+  // denser, where it was poured denser than that): one target porosity for both cases. The
+  // twin's search ends within its tries (4) and never leaves it looser than the tolerance.
   EXPECT_GT(m.at("compaction_time"), 0.0);
   EXPECT_LT(m.at("layer_porosity"), m.at("porosity_before_compaction"));
-  EXPECT_LE(m.at("layer_porosity_unstabilized"), m.at("layer_porosity") + 0.003);
+  EXPECT_LE(m.at("layer_porosity_unstabilized"), m.at("layer_porosity") + 5e-4);
+  EXPECT_GE(m.at("compaction_tries_unstabilized"), 1.0);
+  EXPECT_LE(m.at("compaction_tries_unstabilized"), 4.0);
   EXPECT_GT(m.at("rut"), 0.0);
   EXPECT_GT(m.at("rut_unstabilized"), 0.0);
   EXPECT_GT(m.at("geogrid_spheres"), 3000.0);

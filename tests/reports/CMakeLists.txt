@@ -3,6 +3,7 @@
 add_executable(report_tests
   chart_test.cc
   cyclic_table_test.cc
+  fidelity_check_test.cc
   html_report_test.cc
   frame_file_test.cc
   study_plots_test.cc

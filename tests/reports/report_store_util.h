@@ -8,14 +8,16 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "study/store/result_store.h"
 
 namespace interlock {
 
 // A finished store in a fresh temporary directory (its path is returned) for study `name` and
-// `config`, holding `record` as its only and best evaluation.
-inline std::string StoreWith(const std::string& name, const std::string& config, EvaluationRecord record) {
+// `config`, holding `records` in order, the first as the best.
+inline std::string StoreWith(const std::string& name, const std::string& config,
+                             std::vector<EvaluationRecord> records) {
   const std::string dir = (std::filesystem::temp_directory_path() /
                            ("interlock-plots-" + name + "-" + std::to_string(::getpid()))).string();
   std::filesystem::remove_all(dir);
@@ -23,10 +25,21 @@ inline std::string StoreWith(const std::string& name, const std::string& config,
   p.program_version = "test";
   p.started = "2026-12-13T00:00:00Z";
   auto store = ResultStore::Open(dir, config, name, p, OpenMode::kCreate);
-  const std::int64_t index = store->Append(std::move(record)).index;
-  store->SetBest(index);
+  std::int64_t best = -1;
+  for (EvaluationRecord& record : records) {
+    const std::int64_t index = store->Append(std::move(record)).index;
+    if (best < 0) best = index;
+  }
+  store->SetBest(best);
   store->Finish("2026-12-13T00:00:01Z");
   return dir;
+}
+
+// ... holding `record` as its only and best evaluation.
+inline std::string StoreWith(const std::string& name, const std::string& config, EvaluationRecord record) {
+  std::vector<EvaluationRecord> records;
+  records.push_back(std::move(record));
+  return StoreWith(name, config, std::move(records));
 }
 
 inline bool Contains(const std::string& path, const std::string& text) {
