@@ -111,8 +111,8 @@ struct SpecimenSpec {
   // both cases' poured porosity, it brings a stabilized specimen and its twin to one density.
   double compaction_porosity = 0.0;
   // Compaction to refusal also ends at this porosity if it gets there first (0: none) [-]; not
-  // a requirement. The twin of a stabilized specimen gets the porosity the stabilized one's
-  // compaction ended at (cyclic_plate_test: twin_compaction "same_porosity").
+  // a requirement, and the final settling still moves the layer from it (the twin's rule is
+  // settled_porosity_target, below, which proposes these stops itself).
   double compaction_stop_porosity = 0.0;
   // The porosity the layer is to have at rest, after the final settling (0: none) [-]: the
   // compaction and settling are redone from the state before compaction, with stop porosities
