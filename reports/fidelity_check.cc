@@ -15,12 +15,7 @@
 namespace interlock {
 namespace {
 
-const TimeSeries* FindSeries(const ReplicateResult& r, const std::string& name) {
-  for (const TimeSeries& s : r.series) {
-    if (s.name == name) return &s;
-  }
-  return nullptr;
-}
+using report_stats::FindSeries;
 
 // Ranks 1..n, ties sharing their mean rank.
 std::vector<double> Ranks(const std::vector<double>& v) {

@@ -65,4 +65,11 @@ std::string Product(const StudySpec& spec) {
   return "TX190L";
 }
 
+const TimeSeries* FindSeries(const ReplicateResult& r, const std::string& name) {
+  for (const TimeSeries& s : r.series) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
 }  // namespace interlock::report_stats

@@ -30,6 +30,9 @@ std::string Percent(const Stat& s);
 double Parameter(const StudySpec& spec, const EvaluationRecord& e, const std::string& name,
                  double fallback);
 
+// The replicate's time series called `name`, or nullptr.
+const TimeSeries* FindSeries(const ReplicateResult& r, const std::string& name);
+
 // The geogrid product of a cyclic study ("TX190L" unless the config names another).
 std::string Product(const StudySpec& spec);
 

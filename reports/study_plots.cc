@@ -17,16 +17,11 @@
 namespace interlock {
 namespace {
 
+using report_stats::FindSeries;
+
 using plots::Chart;
 using plots::PaletteColor;
 using plots::Series;
-
-const TimeSeries* FindSeries(const ReplicateResult& r, const std::string& name) {
-  for (const TimeSeries& s : r.series) {
-    if (s.name == name) return &s;
-  }
-  return nullptr;
-}
 
 // The first succeeded replicate of an evaluation, or nullptr.
 const ReplicateResult* FirstOk(const EvaluationRecord& e) {
