@@ -24,6 +24,8 @@ void ContactProperties::Validate(const std::string& where) const {
   non_negative("friction", friction);
   non_negative("normal_damping", normal_damping);
   non_negative("shear_damping", shear_damping);
+  non_negative("rolling_friction", rolling_friction);
+  positive("rolling_stiffness_ratio", rolling_stiffness_ratio);
   if (damping_input == DampingInput::kCriticalRatio) {
     // beta >= 1 is overdamped; PFC accepts it but a contact then never rebounds. Beyond 1 the
     // restitution formula has no meaning, so refuse it rather than silently misbehave.
@@ -55,6 +57,9 @@ LinearCoefficients LinearCoefficients::From(const ContactProperties& p) {
                  p.dashpot_mode == DashpotMode::kNoTensionShearOff;
   c.shear_dashpot_off_when_sliding = p.dashpot_mode == DashpotMode::kShearOffWhenSliding ||
                                      p.dashpot_mode == DashpotMode::kNoTensionShearOff;
+  c.rolling_friction = p.rolling_friction;
+  c.rolling_stiffness_per_r2 =
+      p.rolling_friction > 0.0 ? p.rolling_stiffness_ratio * p.shear_stiffness : 0.0;
   return c;
 }
 
@@ -70,6 +75,9 @@ ContactProperties MixContactProperties(const ContactProperties& a, const Contact
   m.normal_damping = 0.5 * (a.normal_damping + b.normal_damping);
   m.shear_damping = 0.5 * (a.shear_damping + b.shear_damping);
   m.dashpot_mode = a.dashpot_mode;
+  // Rolling resistance as friction: the smaller coefficient (a smooth piece rolls on a rough one).
+  m.rolling_friction = std::min(a.rolling_friction, b.rolling_friction);
+  m.rolling_stiffness_ratio = 0.5 * (a.rolling_stiffness_ratio + b.rolling_stiffness_ratio);
   return m;
 }
 

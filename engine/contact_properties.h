@@ -32,6 +32,14 @@ struct ContactProperties {
   double normal_damping = 0.0;  // beta_n [-] or c_n [N·s/m], see damping_input
   double shear_damping = 0.0;   // beta_s [-] or c_s [N·s/m]
   DashpotMode dashpot_mode = DashpotMode::kNoTension;
+  // Rolling resistance (Itasca PFC 5.0 "Rolling Resistance Linear Model", rrlinear; Ai et al.
+  // 2011, "type A" elastic-plastic spring; engine/rolling_resistance.h): a moment against the
+  // pieces' relative rolling, incremental with stiffness kr = rolling_stiffness_ratio·ks·R̄²
+  // and bounded by rolling_friction·R̄·Fn, R̄ = R1·R2/(R1 + R2) (a wall: R̄ = R). A sphere stands
+  // on a slope of angle θ when rolling_friction ≥ tan θ. 0 (default): no rolling resistance,
+  // the plain linear model.
+  double rolling_friction = 0.0;         // μr [-]
+  double rolling_stiffness_ratio = 1.0;  // kr / (ks·R̄²) [-] (PFC: 1)
 
   // Throws InputError naming `where` (e.g. "material 'gravel'") if a value is out of range.
   void Validate(const std::string& where) const;
@@ -49,6 +57,8 @@ struct LinearCoefficients {
   double cs_per_sqrt_mass = 0.0;
   bool no_tension = true;         // dashpot modes 1 and 3
   bool shear_dashpot_off_when_sliding = false;  // modes 2 and 3
+  double rolling_friction = 0.0;       // μr [-]; 0: no rolling resistance
+  double rolling_stiffness_per_r2 = 0.0;  // kr / R̄² = ratio·ks [N/m]
 
   static LinearCoefficients From(const ContactProperties& p);
   bool uses_effective_mass() const { return cn_per_sqrt_mass != 0.0 || cs_per_sqrt_mass != 0.0; }

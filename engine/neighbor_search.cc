@@ -249,6 +249,7 @@ void NeighborSearch::BuildPairs(const std::vector<Vec3>& position,
     offset += thread_first_[t].size();
   }
   std::fill(pairs.shear.begin(), pairs.shear.end(), Vec3{});
+  std::fill(pairs.rolling.begin(), pairs.rolling.end(), Vec3{});
   std::fill(pairs.touching.begin(), pairs.touching.end(), 0);
   pairs.IndexByFirst(n_bodies);
 }

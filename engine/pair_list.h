@@ -34,6 +34,7 @@ struct PairList {
   std::vector<std::uint32_t> second;  // body slot
   std::vector<std::uint8_t> image;    // periodic image code of second relative to first
   std::vector<Vec3> shear;            // shear spring force acting on `first` [N]
+  std::vector<Vec3> rolling;          // rolling resistance moment acting on `first` [N·m]
   std::vector<std::uint8_t> touching;  // 1 while the surfaces overlap
   // Index of the pair's contact coefficients (material_first·materials + material_second),
   // set at each rebuild so that the contact stage reads it in sequence.
@@ -53,6 +54,7 @@ struct PairList {
     second.resize(n);
     image.resize(n);
     shear.resize(n);
+    rolling.resize(n);
     touching.resize(n);
     coefficients.resize(n);
   }
@@ -63,6 +65,7 @@ struct WallPairList {
   std::vector<std::uint16_t> wall;
   std::vector<std::uint32_t> body;
   std::vector<Vec3> shear;  // shear spring force acting on the body [N]
+  std::vector<Vec3> rolling;  // rolling resistance moment acting on the body [N·m]
   std::vector<std::uint8_t> touching;
 
   std::size_t size() const { return wall.size(); }
@@ -70,6 +73,7 @@ struct WallPairList {
     wall.resize(n);
     body.resize(n);
     shear.resize(n);
+    rolling.resize(n);
     touching.resize(n);
   }
 };

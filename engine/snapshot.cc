@@ -17,9 +17,10 @@ namespace {
 
 constexpr char kMagic[8] = {'I', 'L', 'S', 'N', 'A', 'P', '\0', '\0'};
 // 3: parallel bonds; 4: clumps; 5: inertia_scale, clump free_dofs; 6: bond bending yield and its
-// dissipation; 7: inert material pairs. Versions 5 and 6 are still read (the new fields take
-// their defaults), so that specimens prepared before stay usable.
-constexpr std::uint32_t kVersion = 7;
+// dissipation; 7: inert material pairs; 8: rolling resistance (the contact properties' two
+// coefficients, each pair's and wall pair's moment). Versions 5 to 7 are still read (the new
+// fields take their defaults), so that specimens prepared before stay usable.
+constexpr std::uint32_t kVersion = 8;
 constexpr std::uint32_t kOldestReadable = 5;
 
 class Writer {
@@ -165,12 +166,14 @@ void Fields(IO& io, ModelT& model, StateT& state) {
   io.Field(state.pairs.second);
   io.Field(state.pairs.image);
   io.Field(state.pairs.shear);
+  if (io.version >= 8) io.Field(state.pairs.rolling);
   io.Field(state.pairs.touching);
   io.Field(state.pairs.start);
   io.Field(state.pairs.coefficients);
   io.Field(state.wall_pairs.wall);
   io.Field(state.wall_pairs.body);
   io.Field(state.wall_pairs.shear);
+  if (io.version >= 8) io.Field(state.wall_pairs.rolling);
   io.Field(state.wall_pairs.touching);
   auto& bl = state.bonds;
   io.Field(bl.body_a);
@@ -214,6 +217,10 @@ void ContactFields(IO& io, ContactT& c) {
   io.Field(c.normal_damping);
   io.Field(c.shear_damping);
   io.Field(c.dashpot_mode);
+  if (io.version >= 8) {
+    io.Field(c.rolling_friction);
+    io.Field(c.rolling_stiffness_ratio);
+  }
 }
 
 template <typename IO, typename DomainT>
@@ -380,7 +387,7 @@ void CheckConsistent(const Model& model, const State& state, Reader& r) {
   const PairList& p = state.pairs;
   const std::size_t pairs = p.first.size();
   if (p.second.size() != pairs || p.image.size() != pairs || p.shear.size() != pairs ||
-      p.touching.size() != pairs || p.coefficients.size() != pairs) {
+      p.rolling.size() != pairs || p.touching.size() != pairs || p.coefficients.size() != pairs) {
     r.Fail("pair arrays of different lengths");
   }
   const std::size_t materials = model.materials.size();
@@ -447,7 +454,7 @@ void CheckConsistent(const Model& model, const State& state, Reader& r) {
   }
   const WallPairList& w = state.wall_pairs;
   if (w.body.size() != w.wall.size() || w.shear.size() != w.wall.size() ||
-      w.touching.size() != w.wall.size()) {
+      w.rolling.size() != w.wall.size() || w.touching.size() != w.wall.size()) {
     r.Fail("wall pair arrays of different lengths");
   }
   for (std::size_t k = 0; k < w.wall.size(); ++k) {
@@ -486,6 +493,10 @@ World World::LoadSnapshot(const std::string& path) {
   State state;
   LoadIO io{r, version};
   Fields(io, model, state);
+  if (version < 8) {  // no rolling resistance then: every stored moment is zero
+    state.pairs.rolling.assign(state.pairs.first.size(), Vec3{});
+    state.wall_pairs.rolling.assign(state.wall_pairs.wall.size(), Vec3{});
+  }
   CheckConsistent(model, state, r);
   World world(model.options, state.domain);
   world.model_ = std::move(model);

@@ -168,6 +168,9 @@ void World::ResolveContactTables() {
   }
   wall_table_.clear();
   for (const WallSpec& w : model_.walls) wall_table_.push_back(LinearCoefficients::From(w.contact));
+  rolling_enabled_ = false;
+  for (const LinearCoefficients& c : pair_table_) rolling_enabled_ |= c.rolling_friction > 0.0;
+  for (const LinearCoefficients& c : wall_table_) rolling_enabled_ |= c.rolling_friction > 0.0;
 }
 
 void World::ComputeTimeStep() {
@@ -177,9 +180,13 @@ void World::ComputeTimeStep() {
   // equal spheres, margin for several contacts acting at once).
   const Bodies& b = state_.bodies;
   const std::size_t m = model_.materials.size();
-  std::vector<double> k_normal(m, 0.0), k_shear(m, 0.0);
+  std::vector<double> k_normal(m, 0.0), k_shear(m, 0.0), k_wall_rolling(m, 0.0);
   std::vector<bool> present(m, false);
-  for (std::uint16_t mat : b.material) present[mat] = true;
+  std::vector<double> largest_radius(m, 0.0);
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    present[b.material[i]] = true;
+    largest_radius[b.material[i]] = std::max(largest_radius[b.material[i]], b.radius[i]);
+  }
   for (std::size_t a = 0; a < m; ++a) {
     for (std::size_t c = 0; c < m; ++c) {
       if (!present[c]) continue;
@@ -189,8 +196,24 @@ void World::ComputeTimeStep() {
     for (const LinearCoefficients& w : wall_table_) {
       k_normal[a] = std::max(k_normal[a], w.kn);
       k_shear[a] = std::max(k_shear[a], w.ks);
+      k_wall_rolling[a] = std::max(k_wall_rolling[a], w.rolling_stiffness_per_r2);
     }
   }
+  // The stiffest rolling spring body i can meet (engine/rolling_resistance.h): kr = (kr/R̄²)·R̄²,
+  // R̄ = r·r_c/(r + r_c) largest against the largest partner r_c of each material, R̄ = r on a
+  // wall. (Bounding R̄ by r alone would halve the step of equal spheres for nothing.)
+  auto rolling_stiffness = [&](std::size_t i) {
+    const std::uint16_t a = b.material[i];
+    const double r = b.radius[i];
+    double k = k_wall_rolling[a] * r * r;
+    for (std::size_t c = 0; c < m; ++c) {
+      const double per_r2 = pair_table_[a * m + c].rolling_stiffness_per_r2;
+      if (!present[c] || per_r2 == 0.0) continue;
+      const double r_eff = r * largest_radius[c] / (r + largest_radius[c]);
+      k = std::max(k, per_r2 * r_eff * r_eff);
+    }
+    return k;
+  };
   // Bonds add their stiffness to that of the stiffest contact (a bonded sphere feels all of
   // its bonds at once, plus possibly one contact).
   std::vector<double> bond_translational(b.size(), 0.0), bond_rotational(b.size(), 0.0);
@@ -209,7 +232,8 @@ void World::ComputeTimeStep() {
     const double inv_mass = pebble ? 1.0 / (b.mass[i] * model_.options.mass_scale) : b.inv_mass[i];
     const double inv_inertia = pebble ? inv_mass / (0.4 * r * r) : b.inv_inertia[i];
     double dt = std::sqrt(1.0 / (inv_mass * k));
-    const double k_rot = k_shear[mat] * r * r + bond_rotational[i];
+    const double k_rot = k_shear[mat] * r * r + (rolling_enabled_ ? rolling_stiffness(i) : 0.0) +
+                         bond_rotational[i];
     if (inv_inertia > 0.0 && k_rot > 0.0) {
       dt = std::min(dt, std::sqrt(1.0 / (inv_inertia * k_rot)));
     }

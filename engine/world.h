@@ -222,12 +222,16 @@ class World {
 
   template <bool kTrackEnergy>
   void StepImpl(RunStatus& status, bool run_on);
-  template <bool kTrackEnergy>
+  // kRolling: some contact kind has rolling resistance (rolling_enabled_); without it the
+  // stages compile to the plain linear model's loop.
+  template <bool kTrackEnergy, bool kRolling>
   void ContactStage(RunStatus& status);
   template <bool kTrackEnergy>
   void BondStage();
-  template <bool kTrackEnergy>
+  template <bool kTrackEnergy, bool kRolling>
   void WallStage();
+  template <bool kTrackEnergy>
+  void ForceStages(RunStatus& status);  // contacts, bonds, walls
   template <bool kTrackEnergy>
   void IntegrateStage(RunStatus& status, bool run_on);
   void PredictStage(RunStatus& status);
@@ -246,6 +250,7 @@ class World {
   std::vector<std::uint8_t> pair_interacts_;    // materials² entries: 0 for inert pairs
   std::vector<LinearCoefficients> wall_table_;  // one per wall
   std::vector<BondCoefficients> bond_table_;    // one per bond type
+  bool rolling_enabled_ = false;  // some pair or wall entry has rolling_friction > 0
   NeighborSearch search_;
   bool search_configured_ = false;
   bool rebuild_pending_ = false;  // the domain changed: rebuild at the next Prepare()

@@ -12,12 +12,12 @@
 
 #include "engine/error.h"
 #include "engine/format.h"
+#include "engine/local_damping.h"
 #include "engine/world.h"
 
 namespace interlock {
 namespace {
 
-inline double Sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
 
 // Holds a guided clump's locked degrees of freedom (Clumps::free_dofs) at zero: the linear
 // velocity components it may not move along, and its angular momentum if it may not rotate.
@@ -231,6 +231,7 @@ void World::DropExcludedPairs() {
     p.second[kept] = p.second[k];
     p.image[kept] = p.image[k];
     p.shear[kept] = p.shear[k];
+    p.rolling[kept] = p.rolling[k];
     p.touching[kept] = p.touching[k];
     p.coefficients[kept] = p.coefficients[k];
     ++kept;
@@ -322,17 +323,10 @@ double World::ClumpIntegrate(std::uint32_t& bad_clump, bool run_on) {
     c.contact_force[k] = contact;
     Vec3 f = contact + c.applied_force[k] + c.mass[k] * gravity;
     if constexpr (kTrackEnergy) applied_work += Dot(c.applied_force[k], c.velocity[k]) * dt;
-    if (alpha > 0.0) {
-      // Local damping (Cundall 1987), per component, as for spheres.
-      const Vec3 v = c.velocity[k], w = c.angular_velocity[k];
-      for (int a = 0; a < 3; ++a) {
-        const double df = alpha * std::abs(f[a]), dm = alpha * std::abs(tq[a]);
-        f[a] -= df * Sign(v[a]);
-        tq[a] -= dm * Sign(w[a]);
-        if constexpr (kTrackEnergy) {
-          damping_dissipated += (df * std::abs(v[a]) + dm * std::abs(w[a])) * dt;
-        }
-      }
+    if (alpha > 0.0) {  // engine/local_damping.h
+      const double power =
+          ApplyLocalDamping(alpha, c.velocity[k], c.angular_velocity[k], f, tq);
+      if constexpr (kTrackEnergy) damping_dissipated += power * dt;
     }
     c.force[k] = f;
     c.torque[k] = tq;

@@ -59,6 +59,7 @@ void World::BuildWallPairs() {
       out.wall.push_back(static_cast<std::uint16_t>(w));
       out.body.push_back(static_cast<std::uint32_t>(i));
       out.shear.push_back({});
+      out.rolling.push_back({});
       out.touching.push_back(0);
     }
   }
@@ -83,12 +84,14 @@ void World::TransferHistory(const PairList& old_pairs, const WallPairList& old_w
     std::int64_t q = find(a, b);
     if (q >= 0) {
       pairs.shear[q] = old_pairs.shear[p];
+      pairs.rolling[q] = old_pairs.rolling[p];
       pairs.touching[q] = 1;
       continue;
     }
     q = find(b, a);
-    if (q >= 0) {  // roles swapped: the stored shear force acts on `first`
+    if (q >= 0) {  // roles swapped: the stored shear force and moment act on `first`
       pairs.shear[q] = -old_pairs.shear[p];
+      pairs.rolling[q] = -old_pairs.rolling[p];
       pairs.touching[q] = 1;
     }
   }
@@ -104,6 +107,7 @@ void World::TransferHistory(const PairList& old_pairs, const WallPairList& old_w
     const auto it = wall_index.find(key);
     if (it == wall_index.end()) continue;
     state_.wall_pairs.shear[it->second] = old_wall_pairs.shear[p];
+    state_.wall_pairs.rolling[it->second] = old_wall_pairs.rolling[p];
     state_.wall_pairs.touching[it->second] = 1;
   }
 }

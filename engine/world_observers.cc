@@ -1,6 +1,7 @@
 // World: observers computed from the state (contacts, energy, memory).
 #include <algorithm>
 
+#include "engine/rolling_resistance.h"
 #include "engine/world.h"
 
 namespace interlock {
@@ -47,6 +48,8 @@ EnergyReport World::Energy() const {
     const double dist = Norm(b.position[j] - b.position[i] + shifts[p.image[k]]);
     const double overlap = std::max(0.0, b.radius[i] + b.radius[j] - dist);
     r.strain += 0.5 * c.kn * overlap * overlap + 0.5 * SquaredNorm(p.shear[k]) / c.ks;
+    const double kr = RollingStiffness(c, b.radius[i] * b.radius[j] / (b.radius[i] + b.radius[j]));
+    if (kr > 0.0) r.strain += 0.5 * SquaredNorm(p.rolling[k]) / kr;
   }
   const WallPairList& wp = state_.wall_pairs;
   WallContactGeometry geo;
@@ -60,6 +63,8 @@ EnergyReport World::Energy() const {
       overlap = std::max(0.0, geo.overlap);
     }
     r.strain += 0.5 * c.kn * overlap * overlap + 0.5 * SquaredNorm(wp.shear[k]) / c.ks;
+    const double kr = RollingStiffness(c, b.radius[i]);
+    if (kr > 0.0) r.strain += 0.5 * SquaredNorm(wp.rolling[k]) / kr;
   }
   r.bond_strain = BondStrainEnergy();
   r.flows = state_.energy;
@@ -92,10 +97,11 @@ std::size_t World::MemoryBytes() const {
            Bytes(bl.shear_force) + Bytes(bl.twist_moment) + Bytes(bl.bending_moment) +
            Bytes(bl.broken) + Bytes(bl.broken_at_time) + Bytes(bl.normal);
   const PairList& p = state_.pairs;
-  bytes += Bytes(p.first) + Bytes(p.second) + Bytes(p.image) + Bytes(p.shear) + Bytes(p.touching) +
+  bytes += Bytes(p.first) + Bytes(p.second) + Bytes(p.image) + Bytes(p.shear) + Bytes(p.rolling) +
+           Bytes(p.touching) +
            Bytes(p.coefficients) + Bytes(p.start);
   const WallPairList& w = state_.wall_pairs;
-  bytes += Bytes(w.wall) + Bytes(w.body) + Bytes(w.shear) + Bytes(w.touching);
+  bytes += Bytes(w.wall) + Bytes(w.body) + Bytes(w.shear) + Bytes(w.rolling) + Bytes(w.touching);
   for (const auto& f : force_buffers_) bytes += Bytes(f);
   for (const auto& f : torque_buffers_) bytes += Bytes(f);
   return bytes + search_.MemoryBytes();

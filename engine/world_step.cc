@@ -1,4 +1,5 @@
-// The step pipeline of World (see world.h): predict → neighbour → contacts → walls → integrate.
+// The step pipeline of World (see world.h): predict → neighbour → contacts → bonds → walls →
+// integrate (the bond stage is in world_bonds.cc, beside the rest of the bonds).
 //
 // Parallel scheme: OpenMP threads take fixed contiguous ranges of pairs (or bodies). A pair
 // writes the force on both of its bodies, so thread 0 writes into the body arrays and thread
@@ -12,16 +13,15 @@
 
 #include "engine/format.h"
 #include "engine/linear_contact.h"
+#include "engine/local_damping.h"
+#include "engine/rolling_resistance.h"
+#include "engine/thread_ranges.h"
 #include "engine/world.h"
 
 namespace interlock {
 namespace {
 
 constexpr std::uint32_t kNoBody = std::numeric_limits<std::uint32_t>::max();
-
-inline std::size_t ChunkBegin(std::size_t n, int t, int threads) {
-  return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
-}
 
 // The first half of a velocity Verlet step for body i: half kick with the forces f, tq of the
 // last step, clear them for the contact stage, drift. Shared by the predict stage and by the
@@ -75,9 +75,7 @@ void World::ComputeInitialForces() {
   std::fill(b.force.begin(), b.force.end(), Vec3{});
   std::fill(b.torque.begin(), b.torque.end(), Vec3{});
   RunStatus ignored;
-  ContactStage<false>(ignored);
-  BondStage<false>();
-  WallStage<false>();
+  ForceStages<false>(ignored);
   IntegrateStage<false>(ignored, false);
   dt_ = dt;
   state_.forces_valid = true;
@@ -101,13 +99,26 @@ void World::StepImpl(RunStatus& status, bool run_on) {
     }
     if (rebuild) RebuildLists();
   }
-  ContactStage<kTrackEnergy>(status);
-  if (!state_.bonds.body_a.empty()) BondStage<kTrackEnergy>();
-  WallStage<kTrackEnergy>();
+  ForceStages<kTrackEnergy>(status);
   IntegrateStage<kTrackEnergy>(status, run_on && status.ok());
   state_.time += dt_;
   state_.step++;
   if (!status.ok()) status.step = state_.step;
+}
+
+template <bool kTrackEnergy>
+void World::ForceStages(RunStatus& status) {
+  if (rolling_enabled_) {
+    ContactStage<kTrackEnergy, true>(status);
+  } else {
+    ContactStage<kTrackEnergy, false>(status);
+  }
+  if (!state_.bonds.body_a.empty()) BondStage<kTrackEnergy>();
+  if (rolling_enabled_) {
+    WallStage<kTrackEnergy, true>();
+  } else {
+    WallStage<kTrackEnergy, false>();
+  }
 }
 
 void World::PredictStage(RunStatus& status) {
@@ -149,7 +160,7 @@ void World::FinishPredict(double max_displacement_sq, std::uint32_t runaway, Run
   }
 }
 
-template <bool kTrackEnergy>
+template <bool kTrackEnergy, bool kRolling>
 void World::ContactStage(RunStatus& status) {
   StageClock clock(times_, Stage::kContacts);
   Bodies& b = state_.bodies;
@@ -189,6 +200,7 @@ void World::ContactStage(RunStatus& status) {
     const std::uint8_t* __restrict image = p.image.data();
     std::uint8_t* __restrict touching = p.touching.data();
     Vec3* __restrict shear = p.shear.data();
+    Vec3* __restrict rolling = p.rolling.data();
     const LinearCoefficients* __restrict table = pair_table_.data();
     ContactDissipation dissipation;
 
@@ -229,6 +241,14 @@ void World::ContactStage(RunStatus& status) {
             }
             touching[k] = 0;
             shear[k] = Vec3{};
+            if constexpr (kRolling) {  // so is the rolling spring's
+              if constexpr (kTrackEnergy) {
+                const double kr =
+                    RollingStiffness(table[coefficients[k]], ri * radius[j] / (ri + radius[j]));
+                if (kr > 0.0) dissipation.slip += 0.5 * SquaredNorm(rolling[k]) / kr;
+              }
+              rolling[k] = Vec3{};
+            }
           }
         }
         for (std::uint32_t h = 0; h < hits; ++h) {
@@ -258,6 +278,15 @@ void World::ContactStage(RunStatus& status) {
           torque_i += lever_i * nf;
           force[j] -= f;
           torque[j] += lever_j * nf;
+          if constexpr (kRolling) {
+            if (c.rolling_friction > 0.0) {
+              const Vec3 m = RollingResistanceMoment<kTrackEnergy>(
+                  c, normal, c.kn * overlap, w[j] - wi, ri * rj / (ri + rj), dt, rolling[k],
+                  &dissipation);
+              torque_i += m;
+              torque[j] -= m;
+            }
+          }
         }
       }
       force[i] += force_i;
@@ -281,105 +310,7 @@ void World::ContactStage(RunStatus& status) {
   }
 }
 
-template <bool kTrackEnergy>
-void World::BondStage() {
-  // Parallel bonds (engine/parallel_bond.h). Same parallel scheme as the contact stage: each
-  // thread takes a contiguous range of bonds and writes into its own force buffer.
-  StageClock clock(times_, Stage::kBonds);
-  Bodies& b = state_.bodies;
-  BondList& bl = state_.bonds;
-  const std::size_t count = bl.size();
-  const auto shifts = ImageShifts(state_.domain);
-  const double dt = dt_;
-  const double break_time = state_.time + dt_;
-  const int threads = threads_;
-  const BondCoefficients* table = bond_table_.data();
-  double released = 0.0, plastic = 0.0;
-#pragma omp parallel num_threads(threads) reduction(+ : released, plastic)
-  {
-    const int t = omp_get_thread_num();
-    Vec3* force = t == 0 ? b.force.data() : force_buffers_[t - 1].data();
-    Vec3* torque = t == 0 ? b.torque.data() : torque_buffers_[t - 1].data();
-    const std::size_t begin = ChunkBegin(count, t, threads);
-    const std::size_t end = ChunkBegin(count, t + 1, threads);
-    for (std::size_t k = begin; k < end; ++k) {
-      if (bl.broken[k]) continue;
-      const std::uint32_t i = bl.slot_a[k], j = bl.slot_b[k];
-      const BondCoefficients& c = table[bl.type[k]];
-      const BondSection sec = BondSection::OfRadius(bl.radius[k]);
-      const Vec3 d = b.position[j] - b.position[i] + shifts[bl.image[k]];
-      const double dist = Norm(d);
-      const Vec3 n = (1.0 / dist) * d;
-      bl.normal[k] = n;
-      // Contact point in the middle of the gap (PFC): lever arms along ±n.
-      const double gap = dist - b.radius[i] - b.radius[j];
-      const double lever_i = b.radius[i] + 0.5 * gap;
-      const double lever_j = b.radius[j] + 0.5 * gap;
-      const Vec3 wi = b.angular_velocity[i], wj = b.angular_velocity[j];
-      // Velocity of j's side of the contact point relative to i's (as in the contact stage).
-      const Vec3 v_rel = b.velocity[j] - b.velocity[i] - Cross(lever_i * wi + lever_j * wj, n);
-      const double dn = Dot(v_rel, n) * dt;        // Δδn, opening positive
-      const Vec3 ds = dt * (v_rel - Dot(v_rel, n) * n);  // Δδs
-      const Vec3 dtheta = dt * (wj - wi);
-      const double dtheta_t = Dot(dtheta, n);     // Δθt, twist
-      const Vec3 dtheta_b = dtheta - dtheta_t * n;  // Δθb, bending
-      // Shear force and bending moment are vectors in the bond plane: carry them into the
-      // current plane (first-order rotation, as for the contact's shear spring), then add the
-      // increments of P&C 2004 eqs. 6-9. Signs: the quantities act on body a and drag it along
-      // the motion of b relative to a.
-      double fn = bl.normal_force[k] + c.normal_stiffness * sec.area * dn;
-      Vec3 fs = bl.shear_force[k] - Dot(bl.shear_force[k], n) * n;
-      fs += (c.shear_stiffness * sec.area) * ds;
-      double mt = bl.twist_moment[k] + c.shear_stiffness * sec.polar * dtheta_t;
-      Vec3 mb = bl.bending_moment[k] - Dot(bl.bending_moment[k], n) * n;
-      const double bending_stiffness = c.normal_stiffness * sec.inertia;  // k̄n·Ī
-      mb += bending_stiffness * dtheta_b;
-      if (std::isfinite(c.bending_yield_stress)) {
-        // Plastic hinge: return the moment to the yield surface |M̄b| = M̄p, as Coulomb slip
-        // returns the shear force; the plastic rotation is (|M̄b trial| − M̄p)/(k̄n·Ī).
-        const double limit = PlasticBendingMoment(c.bending_yield_stress, sec.radius);
-        const double trial = Norm(mb);
-        if (trial > limit) {
-          if constexpr (kTrackEnergy) plastic += limit * (trial - limit) / bending_stiffness;
-          mb *= limit / trial;
-        }
-      }
-      double sigma = 0.0, tau = 0.0;
-      BondStresses(c, sec, fn, fs, mt, mb, sigma, tau);
-      if (sigma > c.tensile_strength || tau > c.shear_strength) {
-        if constexpr (kTrackEnergy) {
-          released += BondEnergy(c.normal_stiffness, c.shear_stiffness, sec, fn, fs, mt, mb);
-        }
-        bl.broken[k] = 1;
-        bl.broken_at_time[k] = break_time;
-        fn = 0.0;
-        fs = Vec3{};
-        mt = 0.0;
-        mb = Vec3{};
-      }
-      bl.normal_force[k] = fn;
-      bl.shear_force[k] = fs;
-      bl.twist_moment[k] = mt;
-      bl.bending_moment[k] = mb;
-      const Vec3 f = fn * n + fs;        // on a (b gets -f)
-      const Vec3 m = mt * n + mb;        // on a (b gets -m)
-      const Vec3 nf = Cross(n, f);
-      force[i] += f;
-      force[j] -= f;
-      // Torques about the centres: arm_i × f + m and arm_j × (-f) - m, with arm_i = lever_i·n
-      // and arm_j = -lever_j·n.
-      torque[i] += lever_i * nf + m;
-      torque[j] += lever_j * nf - m;
-    }
-  }
-  if constexpr (kTrackEnergy) {
-    state_.energy.bond_break_released += released;
-    state_.energy.bond_plastic_dissipated += plastic;
-  }
-  // A bond breaking is physics, not an anomaly: read it with BrokenBondCount().
-}
-
-template <bool kTrackEnergy>
+template <bool kTrackEnergy, bool kRolling>
 void World::WallStage() {
   StageClock clock(times_, Stage::kWalls);
   Bodies& b = state_.bodies;
@@ -412,6 +343,13 @@ void World::WallStage() {
           }
           wp.touching[k] = 0;
           wp.shear[k] = Vec3{};
+          if constexpr (kRolling) {
+            if constexpr (kTrackEnergy) {
+              const double kr = RollingStiffness(wall_table_[w], b.radius[i]);
+              if (kr > 0.0) dissipation.slip += 0.5 * SquaredNorm(wp.rolling[k]) / kr;
+            }
+            wp.rolling[k] = Vec3{};
+          }
         }
         continue;
       }
@@ -424,6 +362,14 @@ void World::WallStage() {
       wp.touching[k] = 1;
       force[i] += f;
       torque[i] += Cross(arm, f);
+      if constexpr (kRolling) {
+        // The wall does not rotate: the relative rotation is the body's own, R̄ its radius.
+        if (wall_table_[w].rolling_friction > 0.0) {
+          torque[i] += RollingResistanceMoment<kTrackEnergy>(
+              wall_table_[w], g.normal, wall_table_[w].kn * g.overlap, -b.angular_velocity[i],
+              b.radius[i], dt, wp.rolling[k], &dissipation);
+        }
+      }
       wall_force[w] -= f;
       if constexpr (kTrackEnergy) wall_work += Dot(f, v_wall) * dt;
     }
@@ -476,21 +422,9 @@ void World::IntegrateStage(RunStatus& status, bool run_on) {
       f += b.applied_force[i] + b.mass[i] * gravity;
       if constexpr (kTrackEnergy) applied_work += Dot(b.applied_force[i], b.velocity[i]) * dt;
     }
-    if (alpha > 0.0) {
-      // Local non-viscous damping (Cundall 1987; PFC "local damping"): per component,
-      // F <- F - alpha·|F|·sign(v); likewise for the moment with the angular velocity.
-      const Vec3 v = b.velocity[i], w = b.angular_velocity[i];
-      for (int a = 0; a < 3; ++a) {
-        const double df = alpha * std::abs(f[a]);
-        const double dm = alpha * std::abs(tq[a]);
-        const double sf = v[a] > 0.0 ? 1.0 : (v[a] < 0.0 ? -1.0 : 0.0);
-        const double sm = w[a] > 0.0 ? 1.0 : (w[a] < 0.0 ? -1.0 : 0.0);
-        f[a] -= df * sf;
-        tq[a] -= dm * sm;
-        if constexpr (kTrackEnergy) {
-          damping_dissipated += (df * std::abs(v[a]) + dm * std::abs(w[a])) * dt;
-        }
-      }
+    if (alpha > 0.0) {  // engine/local_damping.h
+      const double power = ApplyLocalDamping(alpha, b.velocity[i], b.angular_velocity[i], f, tq);
+      if constexpr (kTrackEnergy) damping_dissipated += power * dt;
     }
     b.force[i] = f;
     b.torque[i] = tq;

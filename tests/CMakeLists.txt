@@ -9,6 +9,7 @@ add_executable(engine_tests
   engine/anomaly_test.cc
   engine/domain_test.cc
   engine/world_edit_test.cc
+  engine/local_damping_test.cc
 )
 target_link_libraries(engine_tests PRIVATE interlock_study GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
@@ -22,6 +23,7 @@ add_executable(engine_validation_tests
   engine/validation/periodic_momentum_test.cc
   engine/validation/parallel_bond_test.cc
   engine/validation/clump_test.cc
+  engine/validation/rolling_resistance_test.cc
 )
 # Eigen solves the discrete chain's eigenproblem, the reference for its natural frequency.
 find_package(Eigen3 REQUIRED NO_MODULE)

@@ -35,8 +35,10 @@ double Elapsed(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-ContactProperties AggregateContactProperties(const AggregateContact& a, double friction) {
+ContactProperties AggregateContactProperties(const AggregateContact& a, double friction,
+                                             double rolling_friction) {
   ContactProperties c;
+  c.rolling_friction = rolling_friction;
   c.normal_stiffness = a.normal_stiffness;
   c.shear_stiffness = a.shear_stiffness;
   c.friction = friction;
@@ -45,9 +47,11 @@ ContactProperties AggregateContactProperties(const AggregateContact& a, double f
 }
 
 // Every contact an aggregate particle makes uses the aggregate's linear model (a geogrid sphere
-// or the steel plate is stiffer than the stone, so the stone's springs govern), at `friction`.
-void SetAggregateFriction(World& world, const SpecimenSpec& spec, double friction) {
-  const ContactProperties c = AggregateContactProperties(spec.aggregate, friction);
+// or the steel plate is stiffer than the stone, so the stone's springs govern), at `friction`
+// and `rolling_friction`.
+void SetAggregateFriction(World& world, const SpecimenSpec& spec, double friction,
+                          double rolling_friction = 0.0) {
+  const ContactProperties c = AggregateContactProperties(spec.aggregate, friction, rolling_friction);
   world.SetPairProperties(kAggregateMaterial, kAggregateMaterial, c);
   world.SetPairProperties(kAggregateMaterial, kGeogridMaterial, c);
   world.SetPairProperties(kAggregateMaterial, kSteelMaterial, c);
@@ -77,7 +81,7 @@ World MakeWorld(const SpecimenSpec& spec) {
   Material aggregate;
   aggregate.name = "aggregate";
   aggregate.density = spec.aggregate.density;
-  aggregate.contact = AggregateContactProperties(spec.aggregate, spec.preparation_friction);
+  aggregate.contact = AggregateContactProperties(spec.aggregate, spec.preparation_friction, 0.0);
   world.AddMaterial(aggregate);
   world.AddMaterial(spec.geogrid.material);
   Material steel;
@@ -296,6 +300,9 @@ std::string PreparedKey(const SpecimenSpec& s, std::uint64_t seed) {
                          Hex(g.bond.bending_yield_stress));
     }
   }
+  // Only the final settling sees it (the lower lifts' BaseKey does not): appended when set, so
+  // that specimens without it keep their keys.
+  if (s.aggregate.rolling_friction > 0.0) key += "|rolling " + Hex(s.aggregate.rolling_friction);
   return key;
 }
 
@@ -658,7 +665,7 @@ PreparedSpecimen PrepareSpecimen(const SpecimenSpec& spec, std::uint64_t seed,
                       porosity, out.compaction_time, spec.surcharge_pressure,
                       out.compaction_end, limit));
     }
-    SetAggregateFriction(world, spec, spec.aggregate.friction);
+    SetAggregateFriction(world, spec, spec.aggregate.friction, spec.aggregate.rolling_friction);
     Settle(world, kAggregateGroup | kGeogridGroup, spec.settle_speed, spec.max_settle_time,
            "final settling", log);
     attempt.settled_porosity =

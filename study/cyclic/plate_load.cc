@@ -122,6 +122,7 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
   world.Prepare();
   const std::int64_t step0 = world.step_count();
   const double t0 = world.time();
+  const StageTimes times0 = world.stage_times();
 
   const bool has_geogrid = specimen.geogrid_spheres > 0;
   double first_contact = std::nan("");
@@ -222,6 +223,11 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
   result.first_contact_height = std::isnan(first_contact) ? 0.0 : first_contact;
   result.simulated_time = world.time() - t0;
   result.steps = world.step_count() - step0;
+  result.stage_times = world.stage_times();
+  for (int k = 0; k < static_cast<int>(Stage::kCount); ++k) {
+    result.stage_times.seconds[k] -= times0.seconds[k];
+  }
+  result.stage_times.neighbor_rebuilds -= times0.neighbor_rebuilds;
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

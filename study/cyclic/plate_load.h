@@ -99,6 +99,7 @@ struct PlateTestResult {
   double simulated_time = 0.0;        // [s]
   std::int64_t steps = 0;
   double wall_seconds = 0.0;
+  StageTimes stage_times;  // wall seconds per step-pipeline stage, this test only
 };
 
 // Runs the test on `specimen` (its world is changed: the plate is added and the layer loaded).

@@ -158,6 +158,7 @@ CyclicOptions Read(const nlohmann::json& p, const std::string& pointer,
     c.shear_stiffness = a.Number("shear_stiffness", 0.5 * c.normal_stiffness, 0.0, 1e12);
     c.friction = a.Number("friction", c.friction, 0.0, 10.0);
     c.normal_damping = a.Number("normal_damping", c.normal_damping, 0.0, 1.0);
+    c.rolling_friction = a.Number("rolling_friction", c.rolling_friction, 0.0, 10.0);
     a.RejectUnknownKeys();
   }
   r.Allow("aggregate");
@@ -355,6 +356,21 @@ CaseResult RunCase(const CyclicOptions& o, const cy::SpecimenSpec& spec, std::ui
     }
   }
   c.test = cy::RunPlateTest(c.specimen, plate, on_cycle);
+  if (o.log_progress) {
+    // Where the loading's time went, for speed work (README, "Benchmarks"): the stages'
+    // shares of the wall time of this case's loading.
+    const StageTimes& st = c.test.stage_times;
+    std::string stages;
+    for (int k = 0; k < static_cast<int>(Stage::kCount); ++k) {
+      stages += fmt::format(" {} {:.1f} s,", kStageNames[k], st.seconds[k]);
+    }
+    fmt::print(stderr,
+               "[loading] {} cycles, {} steps in {:.1f} s ({:.3g} steps/s, {} neighbour "
+               "rebuilds):{} other {:.1f} s\n",
+               c.test.cycles.size(), c.test.steps, c.test.wall_seconds,
+               c.test.steps / std::max(c.test.wall_seconds, 1e-9), st.neighbor_rebuilds,
+               stages.substr(0, stages.size() - 1), c.test.wall_seconds - st.Total());
+  }
   c.specimen.time_step = c.specimen.world.time_step();
   for (const cy::CycleRecord& r : c.test.cycles) {
     c.cycles.push_back(r.cycle);

@@ -43,7 +43,8 @@
 //   twin_porosity_tries, the closest kept; for preparing one case at chosen densities),
 //   periods_x (6), periods_y (3) (TX190L: 0.36 m × 0.312 m), lifts (4), geogrid_lift (2),
 //   aggregate {density 2650, normal_stiffness 2e7, shear_stiffness kn/2, friction 0.7,
-//   normal_damping 0.3}, subgrade_stiffness (4.9e6), subgrade_friction (0.5),
+//   normal_damping 0.3, rolling_friction 0: μr of its contacts from the final settling on},
+//   subgrade_stiffness (4.9e6), subgrade_friction (0.5),
 //   preparation_friction (0.1), preparation_damping (0.3), pour_solid_fraction (0.3),
 //   surcharge_pressure (1e4), settle_speed (0.005, rms), max_settle_time (1.5),
 //   max_compaction_time (3), time_step_safety (0.3)

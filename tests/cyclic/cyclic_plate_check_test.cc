@@ -68,6 +68,9 @@ TEST(CyclicPlateCheck, UnknownKeysAndNestedObjects) {
   EXPECT_TRUE(Names(CheckOf({{"cycels", 10}}), "/test/parameters/cycels", "unknown key"));
   EXPECT_TRUE(Names(CheckOf({{"aggregate", {{"friction", -1}}}}),
                     "/test/parameters/aggregate/friction", "must be in"));
+  EXPECT_TRUE(Names(CheckOf({{"aggregate", {{"rolling_friction", -0.1}}}}),
+                    "/test/parameters/aggregate/rolling_friction", "must be in"));
+  EXPECT_TRUE(CheckOf({{"aggregate", {{"rolling_friction", 0.3}}}}).empty());
   EXPECT_TRUE(Names(CheckOf({{"geogrid", {{"product", "TX190"}}}}),
                     "/test/parameters/geogrid/product", "TX190L"));
 }

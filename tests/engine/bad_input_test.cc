@@ -118,6 +118,18 @@ TEST(BadInput, NegativeShearStiffness) {
   ExpectInputError(s, {"shear_stiffness", "-500000"});
 }
 
+TEST(BadInput, NegativeRollingFriction) {
+  Scene s;
+  s.material.contact.rolling_friction = -0.1;
+  ExpectInputError(s, {"material 'grain' rolling_friction", "-0.1", "zero or positive"});
+}
+
+TEST(BadInput, ZeroRollingStiffnessRatio) {
+  Scene s;
+  s.walls[0].contact.rolling_stiffness_ratio = 0.0;
+  ExpectInputError(s, {"wall 0 'floor' rolling_stiffness_ratio", "= 0", "positive"});
+}
+
 TEST(BadInput, ZeroWallStiffness) {
   Scene s;
   s.walls[0].contact.normal_stiffness = 0.0;

@@ -62,6 +62,7 @@ void ExpectIdentical(const World& a, const World& b) {
   EXPECT_EQ(p.second, q.second);
   EXPECT_EQ(p.touching, q.touching);
   EXPECT_EQ(FirstDifference(p.shear, q.shear), -1) << "shear histories differ";
+  EXPECT_EQ(FirstDifference(p.rolling, q.rolling), -1) << "rolling moments differ";
   const WallPairList& u = a.state().wall_pairs;
   const WallPairList& v = b.state().wall_pairs;
   EXPECT_EQ(u.body, v.body);
@@ -114,6 +115,26 @@ void ExpectRoundTripBitForBit(World original, int before, int after) {
 
 TEST(Snapshot, SettlingSceneContinuesBitForBit) {
   ExpectRoundTripBitForBit(SettlingScene(1), 4500, 1500);
+}
+
+TEST(Snapshot, RollingResistanceContinuesBitForBit) {
+  // The rolling moments are contact history too (engine/rolling_resistance.h).
+  World world = SettlingScene(1);
+  ContactProperties c = world.model().materials[0].contact;
+  c.rolling_friction = 0.1;
+  world.SetPairProperties(0, 0, c);
+  ASSERT_TRUE(world.Run(4500).ok());
+  std::size_t rolling = 0;
+  for (std::size_t k = 0; k < world.state().pairs.size(); ++k) {
+    rolling += SquaredNorm(world.state().pairs.rolling[k]) > 0.0;
+  }
+  ASSERT_GT(rolling, 20u) << "too few contacts with a rolling moment";
+  TempFile file("rolling");
+  world.SaveSnapshot(file.path);
+  ASSERT_TRUE(world.Run(1500).ok());
+  World restored = World::LoadSnapshot(file.path);
+  ASSERT_TRUE(restored.Run(1500).ok());
+  ExpectIdentical(world, restored);
 }
 
 TEST(Snapshot, DenseBedTwoThreadsContinuesBitForBit) {

@@ -1,0 +1,33 @@
+// Local non-viscous damping (Cundall 1987; PFC "local damping"), shared by the sphere and the
+// clump integrators: per component, F <- F - alpha·|F|·sign(v), and likewise for the moment
+// with the angular velocity.
+#pragma once
+
+#include <cmath>
+
+#include "engine/vec3.h"
+
+namespace interlock {
+
+// sign(v) as -1, 0 or 1 without a branch: a velocity's sign is a coin toss from one body to the
+// next, and the branches of `v > 0 ? 1 : (v < 0 ? -1 : 0)` mispredicted often enough to make
+// damping half of the integrate stage (perf, the cyclic plate test). Same values, same bits.
+inline double BranchFreeSign(double v) {
+  return static_cast<double>(v > 0.0) - static_cast<double>(v < 0.0);
+}
+
+// Damps force f and torque tq of a body moving with v and w; returns the power the damping
+// forces dissipate [W] (multiply by the step for the energy ledger).
+inline double ApplyLocalDamping(double alpha, const Vec3& v, const Vec3& w, Vec3& f, Vec3& tq) {
+  double power = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double df = alpha * std::abs(f[a]);
+    const double dm = alpha * std::abs(tq[a]);
+    f[a] -= df * BranchFreeSign(v[a]);
+    tq[a] -= dm * BranchFreeSign(w[a]);
+    power += df * std::abs(v[a]) + dm * std::abs(w[a]);
+  }
+  return power;
+}
+
+}  // namespace interlock
