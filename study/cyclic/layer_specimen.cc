@@ -50,7 +50,7 @@ ContactProperties AggregateContactProperties(const AggregateContact& a, double f
 // or the steel plate is stiffer than the stone, so the stone's springs govern), at `friction`
 // and `rolling_friction`.
 void SetAggregateFriction(World& world, const SpecimenSpec& spec, double friction,
-                          double rolling_friction = 0.0) {
+                          double rolling_friction) {
   const ContactProperties c = AggregateContactProperties(spec.aggregate, friction, rolling_friction);
   world.SetPairProperties(kAggregateMaterial, kAggregateMaterial, c);
   world.SetPairProperties(kAggregateMaterial, kGeogridMaterial, c);
@@ -89,7 +89,7 @@ World MakeWorld(const SpecimenSpec& spec) {
   steel.density = kSteelDensity;
   steel.contact = aggregate.contact;
   world.AddMaterial(steel);
-  SetAggregateFriction(world, spec, spec.preparation_friction);
+  SetAggregateFriction(world, spec, spec.preparation_friction, 0.0);  // no rolling resistance yet
   WallSpec subgrade;
   subgrade.name = "subgrade";
   subgrade.point = {0.0, 0.0, 0.0};

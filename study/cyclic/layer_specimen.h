@@ -85,8 +85,9 @@ struct AggregateContact {
   double shear_stiffness = 1.0e7;   // ks [N/m]
   double friction = 0.7;            // μ [-] (the thesis's aggregate friction, §3.3)
   double normal_damping = 0.3;      // fraction of critical damping [-]
-  // Rolling resistance μr of every contact the stone makes with stone, geogrid or steel
-  // (engine/rolling_resistance.h, PFC's rrlinear; the subgrade wall has none), a stand-in for
+  // Rolling resistance μr of every contact the stone makes with stone, geogrid or steel (and of
+  // geogrid–plate contacts, which share the stone's law; engine/rolling_resistance.h, PFC's
+  // rrlinear; the subgrade wall has none), a stand-in for
   // the angularity spheres lack (Ai et al. 2011). 0 (default): spheres roll freely, as in the
   // thesis's linear model. Like `friction`, it is switched on with the aggregate's friction
   // before the final settling: the lifts are poured and compacted without it.

@@ -357,8 +357,8 @@ CaseResult RunCase(const CyclicOptions& o, const cy::SpecimenSpec& spec, std::ui
   }
   c.test = cy::RunPlateTest(c.specimen, plate, on_cycle);
   if (o.log_progress) {
-    // Where the loading's time went, for speed work (README, "Benchmarks"): the stages'
-    // shares of the wall time of this case's loading.
+    // Where the loading's time went, for speed work (README, "Where the cyclic test stands"):
+    // the wall seconds of each pipeline stage in this case's loading.
     const StageTimes& st = c.test.stage_times;
     std::string stages;
     for (int k = 0; k < static_cast<int>(Stage::kCount); ++k) {

@@ -131,7 +131,10 @@ TEST(Snapshot, RollingResistanceContinuesBitForBit) {
   ASSERT_GT(rolling, 20u) << "too few contacts with a rolling moment";
   TempFile file("rolling");
   world.SaveSnapshot(file.path);
+  const auto rebuilds_before = world.stage_times().neighbor_rebuilds;
   ASSERT_TRUE(world.Run(1500).ok());
+  ASSERT_GT(world.stage_times().neighbor_rebuilds, rebuilds_before)
+      << "the continuation should cross a neighbour rebuild (the moments' transfer)";
   World restored = World::LoadSnapshot(file.path);
   ASSERT_TRUE(restored.Run(1500).ok());
   ExpectIdentical(world, restored);

@@ -143,7 +143,8 @@ TEST(RollingResistance, EnergyLedgerBalances) {
       << "kinetic " << e.Kinetic() << " J, dissipated " << e.Dissipated() << " J";
 }
 
-// Sphere A resting on a fixed equal sphere B, off its apex by `angle`, at the static overlap.
+// Sphere A resting on a fixed equal sphere B, off its apex by `angle`, at the static overlap:
+// how far its centre moved in `seconds` (NaN when the run fails, so that no bound passes).
 double RollOffDistance(double rolling_friction, double angle, double seconds) {
   WorldOptions o;
   o.gravity = {0.0, 0.0, -kG};
@@ -166,7 +167,7 @@ double RollOffDistance(double rolling_friction, double angle, double seconds) {
   const BodyId a = world.AddSphere(top);
   world.Prepare();
   const Vec3 start = world.bodies().position[world.IndexOf(a)];
-  if (!world.Run(StepsFor(world, seconds)).ok()) return -1.0;
+  if (!world.Run(StepsFor(world, seconds)).ok()) return std::nan("");
   return Norm(world.bodies().position[world.IndexOf(a)] - start);
 }
 
