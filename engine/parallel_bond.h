@@ -150,6 +150,27 @@ inline void BondStresses(const BondCoefficients& c, const BondSection& s, double
   tau = Norm(shear_force) / s.area + c.moment_contribution * std::abs(twist_moment) * s.radius / s.polar;
 }
 
+// The break test of the bond stage, BondStresses' σ̄ > σ̄c or τ̄ > τ̄c without a division or a
+// square root (the stage's latency chain; sqrt and div take 15-20 cycles each). With
+// Ī = ĀR̄²/4 and J̄ = ĀR̄²/2, multiplying eqs. 12-13 by ĀR̄ > 0 gives
+//
+//   σ̄·ĀR̄ = F̄n·R̄ + 4β̄|M̄b|      τ̄·ĀR̄ = |F̄s|·R̄ + 2β̄|M̄t|,
+//
+// so σ̄ > σ̄c ⇔ 4β̄|M̄b| > σ̄c·ĀR̄ − F̄n·R̄ =: h, true when h < 0 and else when 16β̄²|M̄b|² > h²
+// (both sides ≥ 0), and likewise for τ̄ with |F̄s|·R̄. It agrees with BondStresses up to
+// rounding (a stress within an ulp or so of its strength; bond_stage_test pins the agreement).
+inline bool BondBreaks(const BondCoefficients& c, const BondSection& s, double normal_force,
+                       double shear_force_sq, double twist_moment, double bending_moment_sq) {
+  const double ar = s.area * s.radius;
+  const double beta = c.moment_contribution;
+  const double h_tension = c.tensile_strength * ar - normal_force * s.radius;
+  if (h_tension < 0.0 || 16.0 * beta * beta * bending_moment_sq > h_tension * h_tension) {
+    return true;
+  }
+  const double h_shear = c.shear_strength * ar - 2.0 * beta * std::abs(twist_moment);
+  return h_shear < 0.0 || shear_force_sq * s.radius * s.radius > h_shear * h_shear;
+}
+
 // Elastic energy stored in a bond's springs: F̄n²/(2k̄nĀ) + |M̄b|²/(2k̄nĪ) + |F̄s|²/(2k̄sĀ) +
 // M̄t²/(2k̄sJ̄) (the shear terms vanish with k̄s = 0).
 inline double BondEnergy(double normal_stiffness, double shear_stiffness, const BondSection& s,

@@ -291,16 +291,18 @@ void World::BondStage() {
       if (std::isfinite(c.bending_yield_stress)) {
         // Plastic hinge: return the moment to the yield surface |M̄b| = M̄p, as Coulomb slip
         // returns the shear force; the plastic rotation is (|M̄b trial| − M̄p)/(k̄n·Ī).
+        // The square root only near or past yield: the squared test (with a margin far wider
+        // than rounding) lets through every moment with |M̄b| > M̄p, which is tested as before.
         const double limit = PlasticBendingMoment(c.bending_yield_stress, sec.radius);
-        const double trial = Norm(mb);
-        if (trial > limit) {
-          if constexpr (kTrackEnergy) plastic += limit * (trial - limit) / bending_stiffness;
-          mb *= limit / trial;
+        if (SquaredNorm(mb) > (1.0 - 1e-9) * (limit * limit)) {
+          const double trial = Norm(mb);
+          if (trial > limit) {
+            if constexpr (kTrackEnergy) plastic += limit * (trial - limit) / bending_stiffness;
+            mb *= limit / trial;
+          }
         }
       }
-      double sigma = 0.0, tau = 0.0;
-      BondStresses(c, sec, fn, fs, mt, mb, sigma, tau);
-      if (sigma > c.tensile_strength || tau > c.shear_strength) {
+      if (BondBreaks(c, sec, fn, SquaredNorm(fs), mt, SquaredNorm(mb))) {
         if constexpr (kTrackEnergy) {
           released += BondEnergy(c.normal_stiffness, c.shear_stiffness, sec, fn, fs, mt, mb);
         }

@@ -10,6 +10,7 @@ add_executable(engine_tests
   engine/domain_test.cc
   engine/world_edit_test.cc
   engine/local_damping_test.cc
+  engine/bond_break_test.cc
 )
 target_link_libraries(engine_tests PRIVATE interlock_study GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)

@@ -197,6 +197,7 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
       }
       if (world.clumps().contact_force[plate].z <= options.seating_force) break;
     }
+    r.unload_duration = world.time() - unload_start;
     seated = options.seating_force > 0.0 && result.ok;
     world.SetClumpAppliedForce(plate, weight_top_up);
     if (!result.ok) break;

@@ -79,6 +79,7 @@ struct CycleRecord {
   double rut = 0.0;           // first-contact height − plate_height [m]
   double peak_force = 0.0;    // largest plate contact force in the cycle [N]
   double duration = 0.0;      // simulated [s]
+  double unload_duration = 0.0;  // of which raising the plate to seating_force (or free) [s]
   std::vector<double> porosity_profile;  // slabs of porosity_slice from z = 0 up [-]
   double porosity_above_geogrid = 0.0;   // slab of porosity_slice above the geogrid plane [-]
   double porosity_below_geogrid = 0.0;   // ... below it [-] (0 without a geogrid)

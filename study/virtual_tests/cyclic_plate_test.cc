@@ -329,8 +329,9 @@ CaseResult RunCase(const CyclicOptions& o, const cy::SpecimenSpec& spec, std::ui
   std::function<void(const cy::CycleRecord&)> on_cycle;
   if (o.log_progress) {
     on_cycle = [](const cy::CycleRecord& r) {
-      fmt::print(stderr, "[cycle {}] rut {:.3f} mm, peak {:.0f} N, {:.4f} s simulated\n", r.cycle,
-                 1e3 * r.rut, r.peak_force, r.duration);
+      fmt::print(stderr,
+                 "[cycle {}] rut {:.3f} mm, peak {:.0f} N, {:.4f} s simulated ({:.4f} s unloading)\n",
+                 r.cycle, 1e3 * r.rut, r.peak_force, r.duration, r.unload_duration);
     };
   }
   // Mass scaling for the loading. The aggregate's inertia (not its weight) scaled by s lengthens
