@@ -158,7 +158,8 @@ inline void BondStresses(const BondCoefficients& c, const BondSection& s, double
 //
 // so σ̄ > σ̄c ⇔ 4β̄|M̄b| > σ̄c·ĀR̄ − F̄n·R̄ =: h, true when h < 0 and else when 16β̄²|M̄b|² > h²
 // (both sides ≥ 0), and likewise for τ̄ with |F̄s|·R̄. It agrees with BondStresses up to
-// rounding (a stress within an ulp or so of its strength; bond_stage_test pins the agreement).
+// rounding (a stress within an ulp or so of its strength; tests/engine/bond_break_test.cc pins
+// the agreement).
 inline bool BondBreaks(const BondCoefficients& c, const BondSection& s, double normal_force,
                        double shear_force_sq, double twist_moment, double bending_moment_sq) {
   const double ar = s.area * s.radius;
