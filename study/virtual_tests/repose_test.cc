@@ -40,6 +40,7 @@ struct ReposeOptions {
   double shear_stiffness = 1.0e5;
   double normal_damping = 0.3;
   double shear_damping = 0.0;
+  double rolling_friction = 0.0;  // μr of grain–grain and grain–floor contacts
   double hopper_height = 0.6;
   double outlet_diameter = 0.0;
   double pour_rate = 200.0;
@@ -143,6 +144,7 @@ ReposeOptions Read(const nlohmann::json& p, const std::string& pointer,
   o.shear_stiffness = r.Number("shear_stiffness", 0.5 * o.normal_stiffness, 0.0, 1e15);
   o.normal_damping = r.Number("normal_damping", o.normal_damping, 0.0, 1.0);
   o.shear_damping = r.Number("shear_damping", o.shear_damping, 0.0, 1.0);
+  o.rolling_friction = r.Number("rolling_friction", o.rolling_friction, 0.0, 10.0);
   o.hopper_height = r.Positive("hopper_height", o.hopper_height, 100.0);
   const double outlet = r.Positive("outlet_diameter", HUGE_VAL, 100.0);
   o.pour_rate = r.Positive("pour_rate", o.pour_rate, 1e7);
@@ -203,9 +205,17 @@ ReposeOptions Read(const nlohmann::json& p, const std::string& pointer,
 // clump's own step is the smaller of sqrt(m/k) for translation and, for each principal axis a,
 // sqrt(I_a/(k·l_a²)) for rotation, l_a the largest distance of a pebble surface from that axis
 // (the longest lever a contact force can have about it), k = max(kn, ks).
+//
+// With rolling resistance (engine/rolling_resistance.h, kr = ks·R̄², the engine's default ratio)
+// each rotation also meets the stiffest rolling spring, R̄ = r on the floor plane: kr_max =
+// ks·r_max², r_max the largest pebble radius, added to k·l² (and to a pebble's ks·r²).
 double TimeStep(const ReposeOptions& o, const ClumpShape& shape) {
   const double k = std::max(o.normal_stiffness, o.shear_stiffness);
   const double mass = o.density * shape.volume;
+  double largest_pebble = 0.0;
+  for (const Pebble& pebble : shape.pebbles) largest_pebble = std::max(largest_pebble, pebble.radius);
+  const double rolling =
+      o.rolling_friction > 0.0 ? o.shear_stiffness * largest_pebble * largest_pebble : 0.0;
   double own = std::sqrt(mass / k), engine = HUGE_VAL;
   for (int a = 0; a < 3; ++a) {
     double lever = 0.0;
@@ -214,13 +224,17 @@ double TimeStep(const ReposeOptions& o, const ClumpShape& shape) {
       off[a] = 0.0;
       lever = std::max(lever, Norm(off) + shape.pebbles[p].radius);
     }
-    own = std::min(own, std::sqrt(o.density * shape.principal_inertia[a] / (k * lever * lever)));
+    own = std::min(own, std::sqrt(o.density * shape.principal_inertia[a] /
+                                  (k * lever * lever + rolling)));
   }
   for (const Pebble& pebble : shape.pebbles) {
     const double r = pebble.radius;
     const double m = o.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     engine = std::min(engine, std::sqrt(m / k));
-    if (o.shear_stiffness > 0.0) engine = std::min(engine, std::sqrt(0.4 * m / o.shear_stiffness));
+    const double rolling_factor = o.rolling_friction > 0.0 ? 2.0 : 1.0;  // ks·r² + kr, R̄ = r
+    if (o.shear_stiffness > 0.0) {
+      engine = std::min(engine, std::sqrt(0.4 * m / (rolling_factor * o.shear_stiffness)));
+    }
   }
   return std::min(o.time_step_safety * own, 0.99 * engine);
 }
@@ -312,10 +326,12 @@ TestOutcome ReposeTest::Run(const nlohmann::json& parameters, std::uint64_t seed
     contact.normal_damping = o.normal_damping;
     contact.shear_damping = o.shear_damping;
     contact.dashpot_mode = DashpotMode::kNoTension;
+    contact.rolling_friction = o.rolling_friction;
     ContactProperties floor_contact = contact;
     floor_contact.friction = o.floor_friction;
     ContactProperties wall_contact = contact;
     wall_contact.friction = o.wall_friction;
+    wall_contact.rolling_friction = 0.0;  // the side walls only catch strays
     const MaterialId grain = world.AddMaterial({"clump", o.density, contact});
     const MaterialId floor = world.AddMaterial({"floor", o.density, floor_contact});
     world.SetPairProperties(grain, floor, floor_contact);

@@ -17,8 +17,8 @@
 // The floor is rough: a hexagonal layer of fixed spheres (`floor_sphere_diameter`, one
 // particle size by default, 2% apart) over a plane; four low-friction side walls far from the
 // heap catch particles that roll away. Contacts: PFC's linear model (kn, ks, Coulomb friction,
-// normal dashpot as a fraction of critical damping, no tension), no rolling resistance, no local
-// damping (the engine fixes local damping for a whole run, and it would slow the free fall).
+// normal dashpot as a fraction of critical damping, no tension), rolling resistance only when
+// rolling_friction is set, no local damping (the engine fixes local damping for a whole run, and it would slow the free fall).
 //
 // The run ends when every clump has been released, has had time to fall, and the clumps'
 // kinetic energy is below settle_energy × (total weight × particle_size), checked every
@@ -52,6 +52,10 @@
 //   shear_stiffness   ks [N/m] (kn / 2)
 //   normal_damping    fraction of critical damping (0.3)
 //   shear_damping     fraction of critical damping (0)
+//   rolling_friction  μr of grain–grain and grain–floor contacts (0: none; engine
+//                     rolling_resistance.h, kr = ks·R̄²): spheres with rolling resistance
+//                     against the angular clumps, to calibrate the cyclic test's
+//                     aggregate.rolling_friction from the stones' shape
 //   hopper_height     outlet height above the floor spheres' tops [m] (0.6, the thesis's)
 //   outlet_diameter   [m] (3.15 bounding diameters: 5 clumps per column layer)
 //   pour_rate         clumps per second leaving the outlet (200: the column descends, and

@@ -331,6 +331,25 @@ TEST(ReposeRun, ClumpsStandSteeperThanSpheresAndRunsRepeat) {
   EXPECT_EQ(again.series[0].y, spheres.series[0].y);
 }
 
+TEST(ReposeRun, RollingResistanceSteepensASphereHeap) {
+  // Spheres roll off a heap that angular clumps would hold; with rolling resistance they stand
+  // steeper (the calibration of the cyclic test's aggregate.rolling_friction rests on this).
+  const ReposeTest test;
+  const TestOutcome free_rolling = test.Run(SmallHeap("sphere", 600), 1);
+  nlohmann::json p = SmallHeap("sphere", 600);
+  p["rolling_friction"] = 0.3;
+  const TestOutcome resisted = test.Run(p, 1);
+  ASSERT_EQ(free_rolling.status, EvaluationStatus::kOk) << free_rolling.message;
+  ASSERT_EQ(resisted.status, EvaluationStatus::kOk) << resisted.message;
+  EXPECT_EQ(resisted.metrics.at("settled"), 1.0) << resisted.message;
+  EXPECT_GT(resisted.metrics.at("angle_of_repose_deg"),
+            free_rolling.metrics.at("angle_of_repose_deg") + 3.0)
+      << free_rolling.metrics.at("angle_of_repose_deg") << " vs "
+      << resisted.metrics.at("angle_of_repose_deg");
+  EXPECT_NE(Find(Issues({{"rolling_friction", -0.1}}), "/test/parameters/rolling_friction"),
+            nullptr);
+}
+
 TEST(ReposeRun, AFailedRunIsReportedNotThrown) {
   // Contacts so soft that the time step lets a falling sphere jump through its own radius: the
   // engine's runaway check ends the run, and the outcome says where.
