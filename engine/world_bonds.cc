@@ -291,15 +291,11 @@ void World::BondStage() {
       if (std::isfinite(c.bending_yield_stress)) {
         // Plastic hinge: return the moment to the yield surface |M̄b| = M̄p, as Coulomb slip
         // returns the shear force; the plastic rotation is (|M̄b trial| − M̄p)/(k̄n·Ī).
-        // The square root only near or past yield: the squared test (with a margin far wider
-        // than rounding) lets through every moment with |M̄b| > M̄p, which is tested as before.
         const double limit = PlasticBendingMoment(c.bending_yield_stress, sec.radius);
-        if (SquaredNorm(mb) > (1.0 - 1e-9) * (limit * limit)) {
-          const double trial = Norm(mb);
-          if (trial > limit) {
-            if constexpr (kTrackEnergy) plastic += limit * (trial - limit) / bending_stiffness;
-            mb *= limit / trial;
-          }
+        const double trial = Norm(mb);
+        if (trial > limit) {
+          if constexpr (kTrackEnergy) plastic += limit * (trial - limit) / bending_stiffness;
+          mb *= limit / trial;
         }
       }
       if (BondBreaks(c, sec, fn, SquaredNorm(fs), mt, SquaredNorm(mb))) {
