@@ -402,6 +402,14 @@ void World::SetLocalDamping(double alpha) {
   model_.options = changed;
 }
 
+void World::SetTimeStepSafety(double safety) {
+  WorldOptions changed = model_.options;
+  changed.time_step_safety = safety;
+  changed.Validate();
+  model_.options = changed;
+  prepared_ = false;
+}
+
 void World::SetThreads(int threads) {
   if (threads == model_.options.threads) return;
   WorldOptions changed = model_.options;

@@ -151,6 +151,11 @@ class World {
   // Changes PFC's local damping coefficient for the steps that follow (e.g. 0.7 while a
   // specimen is prepared, 0 for the dynamic test on it). Throws InputError outside [0, 1).
   void SetLocalDamping(double alpha);
+  // Changes WorldOptions::time_step_safety for the steps that follow (the step is recomputed at
+  // the next Prepare(); no effect while options.time_step is set). E.g. a specimen prepared at
+  // one safety and loaded at another, after a convergence check in the time step. Throws
+  // InputError outside (0, 1].
+  void SetTimeStepSafety(double safety);
   // OpenMP threads for the steps that follow (0: omp_get_max_threads()), e.g. for a world loaded
   // from a snapshot saved by a run with another count. Results depend on the count.
   void SetThreads(int threads);

@@ -196,6 +196,17 @@ ReportFiles WriteReportTables(const ResultStore& store, const std::string& direc
     } else {
       md.Print("No successful evaluation yet.\n");
     }
+    bool heading = false;
+    for (const auto& e : evaluations) {
+      if (e.status != EvaluationStatus::kFailed) continue;
+      if (!heading) md.Print("\n## Failed evaluations\n\n| evaluation | reason |\n|---|---|\n");
+      heading = true;
+      std::string reason = e.message;
+      for (char& c : reason) {
+        if (c == '|' || c == '\n') c = ' ';
+      }
+      md.Print("| {} | {} |\n", e.index, reason);
+    }
   }
   if (have_spec && spec.test.name == "cyclic_plate") {
     WriteCyclicTable(store, spec, directory, result);

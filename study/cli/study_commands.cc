@@ -86,6 +86,20 @@ StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs
     }
     fmt::print("results: {}\nreport: {}/summary.md\n", outcome.store_path, report.directory);
   }
+  // Failed evaluations are results too (the store keeps them), but a study whose runs failed
+  // must not look like one that merely has nothing to show: name them and the first reason.
+  std::int64_t failed = 0;
+  const EvaluationRecord* first_failure = nullptr;
+  for (const EvaluationRecord& e : store->evaluations()) {
+    if (e.status != EvaluationStatus::kFailed) continue;
+    ++failed;
+    if (!first_failure) first_failure = &e;
+  }
+  if (first_failure) {
+    std::fflush(stdout);  // after the lines above, also when both go to one pipe
+    fmt::print(stderr, "{}: {} of {} evaluations failed; evaluation {}: {}\n", spec.name, failed,
+               store->evaluations().size(), first_failure->index, first_failure->message);
+  }
   if (spec.kind == StudyKind::kCalibrate && !outcome.target_met) {
     fmt::print(stderr, "{}: {}\n", spec.name, outcome.termination);
   }

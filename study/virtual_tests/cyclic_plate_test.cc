@@ -32,6 +32,11 @@ struct CyclicOptions {
   bool log_progress = false;
   double loading_inertia_scale = 0.0;  // geogrid inertia scale while loading; 0: preparation's
   double aggregate_loading_inertia_scale = 1.0;  // aggregate inertia scale while loading
+  // Fraction of the critical step while loading (0: the preparation's time_step_safety). 0.45:
+  // the rut and the cycle's course agree with 0.15 and 0.3 within the scatter of a thread
+  // count's rounding; 0.6 shortens each cycle by a sixth, 0.8 is unstable (README, "Where the
+  // cyclic test stands").
+  double loading_time_step_safety = 0.45;
   bool geogrid_inert_while_loading = false;  // the sheet stays but touches nothing (diagnostic)
   // The twin's compaction: to the porosity the stabilized specimen's compaction ended at (the
   // thesis's rule, one target porosity for both cases), or to its own refusal (the same effort).
@@ -204,6 +209,7 @@ CyclicOptions Read(const nlohmann::json& p, const std::string& pointer,
   o.loading_inertia_scale = r.Number("geogrid_loading_inertia_scale", 0.0, 0.0, 1e9);
   o.aggregate_loading_inertia_scale =
       r.Number("aggregate_loading_inertia_scale", o.aggregate_loading_inertia_scale, 1.0, 1e6);
+  o.loading_time_step_safety = r.Number("loading_time_step_safety", o.loading_time_step_safety, 0.0, 1.0);
   o.geogrid_inert_while_loading = r.Boolean("geogrid_inert_while_loading", false);
   if (o.geogrid_inert_while_loading && !s.stabilized) {
     r.Issue("geogrid_inert_while_loading", "true", "needs stabilized = true (there is no geogrid)");
@@ -347,6 +353,12 @@ CaseResult RunCase(const CyclicOptions& o, const cy::SpecimenSpec& spec, std::ui
         aggregate_scale;
     c.specimen.world.SetInertiaScale(cy::kGeogridGroup, geogrid_scale);
     c.specimen.geogrid_inertia_scale = geogrid_scale;
+  }
+  // The loading's time step: the specimen is prepared (and cached) at time_step_safety, and
+  // may be loaded at another fraction of the same critical step; the convergence check in the
+  // time step is in README, "Where the cyclic test stands".
+  if (o.loading_time_step_safety > 0.0) {
+    c.specimen.world.SetTimeStepSafety(o.loading_time_step_safety);
   }
   if (o.geogrid_inert_while_loading && c.specimen.geogrid_spheres > 0) {
     // The stabilized specimen's packing without its reinforcement: the sheet stays where it is

@@ -30,6 +30,8 @@
 //   aggregate_loading_inertia_scale  inertia (not weight) of the aggregate × this while loading
 //                        (1); the geogrid's scale is multiplied by it too. A quasi-static cycle
 //                        then takes √scale times fewer steps
+//   loading_time_step_safety  fraction of the critical time step while loading (0.45; 0: the
+//                        specimen's time_step_safety, 0.3); the prepared specimen is the same
 //   geogrid_inert_while_loading  diagnostic (false): the prepared sheet stays in place but its
 //                        contacts with stones and plate carry nothing — the stabilized
 //                        specimen's packing without its reinforcement

@@ -111,7 +111,12 @@ TEST(CyclicPlateCheck, MassScalingAndBondFailureOptions) {
                     "/test/parameters/twin_porosity_tolerance", "must be in"));
   EXPECT_TRUE(Names(CheckOf({{"twin_porosity_tries", 0}}), "/test/parameters/twin_porosity_tries",
                     "must be"));
+  EXPECT_TRUE(Names(CheckOf({{"loading_time_step_safety", 1.2}}),
+                    "/test/parameters/loading_time_step_safety", "must be in"));
+  EXPECT_TRUE(Names(CheckOf({{"loading_time_step_safety", -0.1}}),
+                    "/test/parameters/loading_time_step_safety", "must be in"));
   const auto fine = CheckOf({{"aggregate_loading_inertia_scale", 4.0}, {"compaction_porosity", 0.37},
+                             {"loading_time_step_safety", 0.5},
                              {"compact_to_refusal", false}, {"refusal_window", 0.1},
                              {"plate_inertia_scale", 0.25}, {"twin_compaction", "same_effort"},
                              {"twin_porosity_tolerance", 1e-3}, {"twin_porosity_tries", 2},

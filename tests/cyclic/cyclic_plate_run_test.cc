@@ -63,12 +63,16 @@ TEST(CyclicPlateRun, ReducedSpecimenEndToEnd) {
   nlohmann::json inert = p;
   inert["twin"] = false;
   inert["geogrid_inert_while_loading"] = true;
+  // ... loaded at the preparation's fraction of the critical step (0.3) instead of the
+  // loading's default (0.45): the same cached specimen, a step 1.5 times shorter.
+  inert["loading_time_step_safety"] = 0.3;
   const TestOutcome ghost = test->Run(inert, 1);
   ASSERT_EQ(ghost.status, EvaluationStatus::kOk) << ghost.message;
   EXPECT_EQ(ghost.metrics.at("specimen_from_cache"), 1.0);
   EXPECT_LT(ghost.metrics.at("bond_max_tension"), 0.01 * m.at("bond_max_tension"));
   EXPECT_GE(ghost.metrics.at("peak_force_mean"), 40e3);
   EXPECT_NE(ghost.metrics.at("rut"), m.at("rut"));
+  EXPECT_NEAR(m.at("time_step") / ghost.metrics.at("time_step"), 1.5, 1e-9);
   std::filesystem::remove_all(cache);
 }
 

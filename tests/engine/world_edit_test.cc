@@ -63,6 +63,25 @@ TEST(WorldEdit, InertiaScaleRaisesTheCriticalTimeStep) {
   EXPECT_NEAR(s.critical_time_step() / plain, 3.0, 1e-12);
 }
 
+TEST(WorldEdit, TimeStepSafetyChangesTheStepAtTheNextPrepare) {
+  World w = Empty();
+  SphereSpec a;
+  a.position = {0.5, 0.5, 0.5};
+  a.radius = 0.01;
+  w.AddSphere(a);
+  w.Prepare();
+  const double critical = w.critical_time_step();
+  EXPECT_NEAR(w.time_step() / critical, WorldOptions{}.time_step_safety, 1e-12);
+  w.Run(10);
+  w.SetTimeStepSafety(0.6);
+  w.Run(10);  // Run() prepares the changed world
+  EXPECT_EQ(w.critical_time_step(), critical);
+  EXPECT_NEAR(w.time_step() / critical, 0.6, 1e-12);
+  EXPECT_THROW(w.SetTimeStepSafety(0.0), InputError);
+  EXPECT_THROW(w.SetTimeStepSafety(1.5), InputError);
+  EXPECT_NEAR(w.time_step() / critical, 0.6, 1e-12);  // a refused value changes nothing
+}
+
 TEST(WorldEdit, BadInertiaScaleIsAnInputError) {
   World w = Empty();
   SphereSpec a;

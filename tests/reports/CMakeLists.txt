@@ -7,6 +7,7 @@ add_executable(report_tests
   html_report_test.cc
   frame_file_test.cc
   study_plots_test.cc
+  summary_table_test.cc
 )
 target_link_libraries(report_tests PRIVATE interlock_study interlock_reports GTest::gtest_main)
 gtest_discover_tests(report_tests DISCOVERY_TIMEOUT 60)
