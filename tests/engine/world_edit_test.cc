@@ -28,6 +28,18 @@ World Empty(double gravity = -9.81) {
   return w;
 }
 
+// One 10 mm sphere in the middle of the empty world, prepared.
+World OneSphere(double inertia_scale = 1.0) {
+  World w = Empty();
+  SphereSpec a;
+  a.position = {0.5, 0.5, 0.5};
+  a.radius = 0.01;
+  a.inertia_scale = inertia_scale;
+  w.AddSphere(a);
+  w.Prepare();
+  return w;
+}
+
 TEST(WorldEdit, InertiaScaleSlowsAFallButKeepsTheWeight) {
   World w = Empty();
   SphereSpec a;
@@ -49,27 +61,12 @@ TEST(WorldEdit, InertiaScaleSlowsAFallButKeepsTheWeight) {
 }
 
 TEST(WorldEdit, InertiaScaleRaisesTheCriticalTimeStep) {
-  World w = Empty();
-  SphereSpec a;
-  a.position = {0.5, 0.5, 0.5};
-  a.radius = 0.01;
-  w.AddSphere(a);
-  w.Prepare();
-  const double plain = w.critical_time_step();
-  World s = Empty();
-  a.inertia_scale = 9.0;
-  s.AddSphere(a);
-  s.Prepare();
-  EXPECT_NEAR(s.critical_time_step() / plain, 3.0, 1e-12);
+  const double plain = OneSphere().critical_time_step();
+  EXPECT_NEAR(OneSphere(9.0).critical_time_step() / plain, 3.0, 1e-12);
 }
 
 TEST(WorldEdit, TimeStepSafetyChangesTheStepAtTheNextPrepare) {
-  World w = Empty();
-  SphereSpec a;
-  a.position = {0.5, 0.5, 0.5};
-  a.radius = 0.01;
-  w.AddSphere(a);
-  w.Prepare();
+  World w = OneSphere();
   const double critical = w.critical_time_step();
   EXPECT_NEAR(w.time_step() / critical, WorldOptions{}.time_step_safety, 1e-12);
   w.Run(10);
