@@ -10,7 +10,8 @@ class MpiSession;
 
 namespace interlock::cli {
 
-// Exit statuses: 0 success, 1 a run failed (numerical anomaly, I/O), 2 bad input.
+// Exit statuses: 0 success, 1 a run failed (numerical anomaly, I/O; for a study: every
+// evaluation failed, or a calibration missed its target), 2 bad input.
 constexpr int kExitOk = 0;
 constexpr int kExitRunFailed = 1;
 constexpr int kExitBadInput = 2;

@@ -95,6 +95,7 @@ StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs
     ++failed;
     if (!first_failure) first_failure = &e;
   }
+  row.all_failed = failed > 0 && failed == static_cast<std::int64_t>(store->evaluations().size());
   if (first_failure) {
     std::fflush(stdout);  // after the lines above, also when both go to one pipe
     fmt::print(stderr, "{}: {} of {} evaluations failed; evaluation {}: {}\n", spec.name, failed,
@@ -114,8 +115,9 @@ void Run(const RunArgs& a, MpiSession* mpi) {
   SuiteSpec suite;
   if (!LoadSuiteOrExit(a.config, suite)) {
     const StudyRow row = RunOne(a.config, a.out, a, mpi);
-    // A calibration that did not meet its target did not do its job: status 1.
-    if (row.spec.kind == StudyKind::kCalibrate && !row.outcome.target_met) {
+    // A calibration that did not meet its target did not do its job, nor did a study none of
+    // whose evaluations succeeded: status 1 (a sweep with some failed points is a result).
+    if (row.all_failed || (row.spec.kind == StudyKind::kCalibrate && !row.outcome.target_met)) {
       throw ExitCode{kExitRunFailed};
     }
     return;
@@ -133,7 +135,7 @@ void Run(const RunArgs& a, MpiSession* mpi) {
   WriteTextFile(out + "/summary.md", table);
   if (!a.quiet) fmt::print("\n{}\nsuite report: {}/summary.md\n", table, out);
   for (const StudyRow& row : rows) {
-    if (row.spec.kind == StudyKind::kCalibrate && !row.outcome.target_met) {
+    if (row.all_failed || (row.spec.kind == StudyKind::kCalibrate && !row.outcome.target_met)) {
       throw ExitCode{kExitRunFailed};
     }
   }

@@ -31,6 +31,7 @@ bool LoadSuiteOrExit(const std::string& path, SuiteSpec& suite);
 struct StudyRow {
   StudySpec spec;
   StudyOutcome outcome;
+  bool all_failed = false;  // it ran evaluations and none succeeded (exit status 1)
 };
 
 // The suite's markdown table.

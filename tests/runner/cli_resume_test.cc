@@ -187,5 +187,23 @@ TEST(Cli, ExistingStudyNeedsResumeOrForce) {
   EXPECT_EQ(foreign.status, 2) << foreign.output;
 }
 
+TEST(Cli, AStudyWhoseEveryEvaluationFailedIsExitOneWithTheReason) {
+  // Contacts so soft that a falling sphere jumps through its own radius in one step: the
+  // engine stops the pour, the evaluation fails, and the study must say so (the reason on
+  // stderr and in report/summary.md, status 1), not end as if it had merely nothing to show.
+  const fs::path dir = TempDir("all-failed");
+  const fs::path config = WriteFile(dir / "s.json", R"({
+    "name": "doomed", "kind": "single",
+    "test": {"name": "angle_of_repose", "parameters": {"template": "sphere", "count": 20,
+             "particle_size": 0.04, "hopper_height": 0.15, "normal_stiffness": 5.0,
+             "pour_rate": 250, "time_step_safety": 0.5}}
+  })");
+  const Result r = RunCli("run " + config.string() + " --quiet --out " + (dir / "out").string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("doomed: 1 of 1 evaluations failed; evaluation 0: "), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("the pour failed at t = "), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace interlock
