@@ -107,6 +107,12 @@ StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs
   return row;
 }
 
+// Exit status 1 for a study: a calibration that did not meet its target, or a study none of
+// whose evaluations succeeded (a sweep with some failed points is a result).
+bool DidNotDoItsJob(const StudyRow& row) {
+  return row.all_failed || (row.spec.kind == StudyKind::kCalibrate && !row.outcome.target_met);
+}
+
 void Run(const RunArgs& a, MpiSession* mpi) {
   if (a.resume && a.force) {
     fmt::print(stderr, "error: --resume and --force exclude each other\n");
@@ -115,11 +121,7 @@ void Run(const RunArgs& a, MpiSession* mpi) {
   SuiteSpec suite;
   if (!LoadSuiteOrExit(a.config, suite)) {
     const StudyRow row = RunOne(a.config, a.out, a, mpi);
-    // A calibration that did not meet its target did not do its job, nor did a study none of
-    // whose evaluations succeeded: status 1 (a sweep with some failed points is a result).
-    if (row.all_failed || (row.spec.kind == StudyKind::kCalibrate && !row.outcome.target_met)) {
-      throw ExitCode{kExitRunFailed};
-    }
+    if (DidNotDoItsJob(row)) throw ExitCode{kExitRunFailed};
     return;
   }
   // A suite: each member study in OUT/<member name>, then one table over all of them.
@@ -135,9 +137,7 @@ void Run(const RunArgs& a, MpiSession* mpi) {
   WriteTextFile(out + "/summary.md", table);
   if (!a.quiet) fmt::print("\n{}\nsuite report: {}/summary.md\n", table, out);
   for (const StudyRow& row : rows) {
-    if (row.all_failed || (row.spec.kind == StudyKind::kCalibrate && !row.outcome.target_met)) {
-      throw ExitCode{kExitRunFailed};
-    }
+    if (DidNotDoItsJob(row)) throw ExitCode{kExitRunFailed};
   }
 }
 
