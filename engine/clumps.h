@@ -108,9 +108,12 @@ struct Clumps {
   std::vector<double> scale;
   std::vector<Vec3> applied_force;  // [N]
   // Degrees of freedom the clump may move in (ClumpDof bits; kAllDofs = a free rigid body). A
-  // locked translation component or the rotation is held at zero velocity every step — an ideal
-  // guide, as the rod of a plate-load jack; the guide's reaction is not booked in the ledger.
+  // locked translation component is held at its component of held_velocity (zero: a fixed
+  // guide; otherwise a jack driven at that speed), and a locked rotation at rest, every step,
+  // whatever the forces — an ideal guide, as the rod of a plate-load jack; the guide's reaction
+  // is not booked in the ledger.
   std::vector<std::uint8_t> free_dofs;
+  std::vector<Vec3> held_velocity;  // [m/s]; only the locked components count
 
   std::size_t size() const { return position.size(); }
 };

@@ -134,10 +134,28 @@ void NeighborSearch::Bin(const std::vector<Vec3>& position, const Domain& domain
 std::vector<std::uint32_t> NeighborSearch::SpatialOrder(const std::vector<Vec3>& position,
                                                         const Domain& domain) {
   Bin(position, domain);
-  std::vector<std::uint32_t> order;
-  order.reserve(position.size());
+  // Slices first, then level, then cell. The slices are the coarsest grid's rows along y: a
+  // horizontal axis, so that each slice holds a full-height column of every layer. Ordering by
+  // level alone would put all the small spheres (a geogrid's) after all the large ones, and the
+  // threads, which take contiguous ranges of slots, would get one kind each — the small
+  // spheres' bonds and the stones' contacts would then be split unevenly among them, and a
+  // thread would write forces into memory another core had just written (perf, the cyclic
+  // plate test). With slices, every range of slots is a slab of the whole specimen.
+  const Level& coarsest = levels_.front();
+  const auto slices = static_cast<std::size_t>(coarsest.n[1]);
+  std::vector<std::uint32_t> slice_of(position.size());
+  std::vector<std::uint32_t> slice_start(slices + 1, 0);
+  for (std::size_t i = 0; i < position.size(); ++i) {
+    std::int32_t c[3];
+    CellOf(coarsest, position[i], c);
+    slice_of[i] = static_cast<std::uint32_t>(c[1]);
+    slice_start[c[1] + 1]++;
+  }
+  for (std::size_t s = 1; s <= slices; ++s) slice_start[s] += slice_start[s - 1];
+  // Counting sort by slice, stable in (level, cell) order.
+  std::vector<std::uint32_t> order(position.size());
   for (const Level& level : levels_) {
-    order.insert(order.end(), level.items.begin(), level.items.end());
+    for (const std::uint32_t i : level.items) order[slice_start[slice_of[i]]++] = i;
   }
   // level_of_ follows the bodies.
   std::vector<std::uint8_t> permuted(level_of_.size());

@@ -8,8 +8,9 @@
 // searches its own level's 27 cells for partners with a larger slot, and the 27 cells of every
 // coarser level for all partners. A pair is thus found exactly once, from its smaller member.
 //
-// The search also yields a spatial order (level, then cell), which the World applies to the
-// body arrays so that neighbours sit close in memory.
+// The search also yields a spatial order (slice along y, then level, then cell), which the
+// World applies to the body arrays so that neighbours sit close in memory and each thread's
+// contiguous range of slots is a slab holding every size (SpatialOrder).
 #pragma once
 
 #include <cstdint>

@@ -18,9 +18,10 @@ namespace {
 constexpr char kMagic[8] = {'I', 'L', 'S', 'N', 'A', 'P', '\0', '\0'};
 // 3: parallel bonds; 4: clumps; 5: inertia_scale, clump free_dofs; 6: bond bending yield and its
 // dissipation; 7: inert material pairs; 8: rolling resistance (the contact properties' two
-// coefficients, each pair's and wall pair's moment). Versions 5 to 7 are still read (the new
-// fields take their defaults), so that specimens prepared before stay usable.
-constexpr std::uint32_t kVersion = 8;
+// coefficients, each pair's and wall pair's moment); 9: a guided clump's held velocity. Versions
+// 5 to 8 are still read (the new fields take their defaults), so that specimens prepared before
+// stay usable.
+constexpr std::uint32_t kVersion = 9;
 constexpr std::uint32_t kOldestReadable = 5;
 
 class Writer {
@@ -161,6 +162,7 @@ void Fields(IO& io, ModelT& model, StateT& state) {
   io.Field(c.scale);
   io.Field(c.applied_force);
   io.Field(c.free_dofs);
+  if (io.version >= 9) io.Field(c.held_velocity);
   io.Field(state.walls);
   io.Field(state.pairs.first);
   io.Field(state.pairs.second);
@@ -415,7 +417,7 @@ void CheckConsistent(const Model& model, const State& state, Reader& r) {
       c.principal_inertia.size() == clumps && c.mass.size() == clumps &&
       c.true_inertia.size() == clumps && c.momentum_pending.size() == clumps &&
       c.shape.size() == clumps && c.scale.size() == clumps && c.applied_force.size() == clumps &&
-      c.free_dofs.size() == clumps &&
+      c.free_dofs.size() == clumps && c.held_velocity.size() == clumps &&
       c.first_pebble.size() == (clumps ? clumps + 1 : 0) &&
       c.pebble_offset.size() == c.pebble_slot.size() &&
       c.pebble_image.size() == c.pebble_slot.size() &&
@@ -496,6 +498,9 @@ World World::LoadSnapshot(const std::string& path) {
   if (version < 8) {  // no rolling resistance then: every stored moment is zero
     state.pairs.rolling.assign(state.pairs.first.size(), Vec3{});
     state.wall_pairs.rolling.assign(state.wall_pairs.wall.size(), Vec3{});
+  }
+  if (version < 9) {  // guides were fixed then
+    state.clumps.held_velocity.assign(state.clumps.position.size(), Vec3{});
   }
   CheckConsistent(model, state, r);
   World world(model.options, state.domain);

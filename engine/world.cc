@@ -371,6 +371,7 @@ void World::Prepare() {
   prepared_ = true;
   if (!state_.lists_valid || rebuild_pending_) RebuildLists();
   rebuild_pending_ = false;
+  AssignBondsToThreads();  // the thread count or the bonds may have changed
   if (!state_.forces_valid) ComputeInitialForces();
 }
 

@@ -133,8 +133,11 @@ class World {
   void SetClumpAngularVelocity(ClumpId clump, const Vec3& angular_velocity);
   void SetClumpAppliedForce(ClumpId clump, const Vec3& force);
   // Which degrees of freedom the clump keeps (ClumpDof bits; e.g. kClumpMoveZ alone: a guided
-  // plate that only moves vertically). InputError for bits beyond kAllDofs.
-  void SetClumpFreeDofs(ClumpId clump, std::uint8_t dofs);
+  // plate that only moves vertically). The locked translations move at the components of
+  // `held_velocity` (default zero), whatever the forces: with no bit free, the clump is driven
+  // at that velocity (a plate raised by a jack at a set speed), and Run() may take many steps.
+  // InputError for bits beyond kAllDofs or a velocity that is not finite.
+  void SetClumpFreeDofs(ClumpId clump, std::uint8_t dofs, const Vec3& held_velocity = {});
   // Moves a clump (centre of mass and principal-frame orientation) at rest there: e.g. a
   // loading plate lifted above the surface between cycles. Its contacts are re-found.
   void SetClumpPose(ClumpId clump, const Vec3& center_of_mass, const Quat& orientation);
@@ -240,6 +243,7 @@ class World {
   template <bool kTrackEnergy>
   void IntegrateStage(RunStatus& status, bool run_on);
   void PredictStage(RunStatus& status);
+  void AssignBondsToThreads();  // bond_order_, bond_thread_start_ (world_bonds.cc)
   void FinishPredict(double max_displacement_sq, std::uint32_t runaway, RunStatus& status);
 
   Model model_;
@@ -255,6 +259,11 @@ class World {
   std::vector<std::uint8_t> pair_interacts_;    // materials² entries: 0 for inert pairs
   std::vector<LinearCoefficients> wall_table_;  // one per wall
   std::vector<BondCoefficients> bond_table_;    // one per bond type
+  // The bond stage's work split: thread t takes bonds bond_order_[bond_thread_start_[t]] up to
+  // bond_order_[bond_thread_start_[t + 1]], those whose first body lies in its range of slots
+  // (the same range the integrate stage gives it), in bond order. Redone when slots change.
+  std::vector<std::uint32_t> bond_order_;
+  std::vector<std::size_t> bond_thread_start_;
   bool rolling_enabled_ = false;  // some pair or wall entry has rolling_friction > 0
   NeighborSearch search_;
   bool search_configured_ = false;

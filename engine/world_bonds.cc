@@ -153,6 +153,30 @@ void World::RefreshBondSlots(const std::vector<std::uint32_t>& new_slot_of_old) 
   }
 }
 
+void World::AssignBondsToThreads() {
+  // A thread that updates a bond writes the forces of both its bodies. If those bodies lie in
+  // another thread's range of slots, every write hits a cache line the other core has just
+  // written in the integrate stage: the bond stage then took as long on two threads as on one
+  // (perf, the cyclic plate test). So each thread takes the bonds whose first body it owns.
+  const BondList& bonds = state_.bonds;
+  const std::size_t n = state_.bodies.size();
+  const std::size_t count = bonds.size();
+  bond_thread_start_.assign(threads_ + 1, 0);
+  std::vector<int> owner(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    int t = 0;
+    while (t + 1 < threads_ && bonds.slot_a[k] >= ThreadBodyRange(n, t, threads_).second) ++t;
+    owner[k] = t;
+    bond_thread_start_[t + 1]++;
+  }
+  for (int t = 0; t < threads_; ++t) bond_thread_start_[t + 1] += bond_thread_start_[t];
+  std::vector<std::size_t> fill(bond_thread_start_.begin(), bond_thread_start_.end() - 1);
+  bond_order_.resize(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    bond_order_[fill[owner[k]]++] = static_cast<std::uint32_t>(k);
+  }
+}
+
 void World::ResolveBondTable() {
   bond_table_.clear();
   for (const BondProperties& p : model_.bond_types) {
@@ -242,7 +266,6 @@ void World::BondStage() {
   StageClock clock(times_, Stage::kBonds);
   Bodies& b = state_.bodies;
   BondList& bl = state_.bonds;
-  const std::size_t count = bl.size();
   const auto shifts = ImageShifts(state_.domain);
   const double dt = dt_;
   const double break_time = state_.time + dt_;
@@ -254,9 +277,9 @@ void World::BondStage() {
     const int t = omp_get_thread_num();
     Vec3* force = t == 0 ? b.force.data() : force_buffers_[t - 1].data();
     Vec3* torque = t == 0 ? b.torque.data() : torque_buffers_[t - 1].data();
-    const std::size_t begin = ChunkBegin(count, t, threads);
-    const std::size_t end = ChunkBegin(count, t + 1, threads);
-    for (std::size_t k = begin; k < end; ++k) {
+    const std::uint32_t* order = bond_order_.data();
+    for (std::size_t q = bond_thread_start_[t]; q < bond_thread_start_[t + 1]; ++q) {
+      const std::uint32_t k = order[q];
       if (bl.broken[k]) continue;
       const std::uint32_t i = bl.slot_a[k], j = bl.slot_b[k];
       const BondCoefficients& c = table[bl.type[k]];

@@ -19,14 +19,33 @@ namespace interlock {
 namespace {
 
 
-// Holds a guided clump's locked degrees of freedom (Clumps::free_dofs) at zero: the linear
-// velocity components it may not move along, and its angular momentum if it may not rotate.
+// Fewer clumps than this are integrated by one thread: starting and joining a team costs a
+// few microseconds (3.5 µs on this project's 2-core machine), more than one loading plate's
+// 300 pebbles take, and the other thread would only wait.
+constexpr std::int64_t kParallelClumps = 16;
+
+// Holds a guided clump's locked degrees of freedom (Clumps::free_dofs): the linear velocity
+// components it may not move along at those of its held velocity, its angular momentum at zero
+// if it may not rotate.
 void HoldLockedDofs(Clumps& c, std::size_t k) {
   const std::uint8_t dofs = c.free_dofs[k];
-  if (!(dofs & kClumpMoveX)) c.velocity[k].x = 0.0;
-  if (!(dofs & kClumpMoveY)) c.velocity[k].y = 0.0;
-  if (!(dofs & kClumpMoveZ)) c.velocity[k].z = 0.0;
+  const Vec3 held = c.held_velocity[k];
+  if (!(dofs & kClumpMoveX)) c.velocity[k].x = held.x;
+  if (!(dofs & kClumpMoveY)) c.velocity[k].y = held.y;
+  if (!(dofs & kClumpMoveZ)) c.velocity[k].z = held.z;
   if (!(dofs & kClumpRotate)) c.angular_momentum[k] = Vec3{};
+}
+
+// The guide's reaction: the locked components of the force and the whole torque of a clump
+// that may not rotate are taken away before they kick the velocity, so that neither half kick
+// moves the clump along a locked direction (holding the velocity after the second kick alone
+// let the first one drift it by dt²·F/(2m) per step, and turn a non-rotating plate a little at
+// every step).
+void RemoveGuideReaction(std::uint8_t dofs, Vec3& f, Vec3& tq) {
+  if (!(dofs & kClumpMoveX)) f.x = 0.0;
+  if (!(dofs & kClumpMoveY)) f.y = 0.0;
+  if (!(dofs & kClumpMoveZ)) f.z = 0.0;
+  if (!(dofs & kClumpRotate)) tq = Vec3{};
 }
 
 }  // namespace
@@ -79,6 +98,7 @@ ClumpId World::AddClump(const ClumpSpec& spec) {
   c.scale.push_back(s);
   c.applied_force.push_back({});
   c.free_dofs.push_back(kAllDofs);
+  c.held_velocity.push_back({});
   if (c.first_pebble.empty()) c.first_pebble.push_back(0);
   for (std::size_t k = 0; k < shape.pebbles.size(); ++k) {
     const Vec3 offset = s * shape.body_offsets[k];
@@ -130,13 +150,19 @@ void World::SetClumpAngularVelocity(ClumpId clump, const Vec3& angular_velocity)
   prepared_ = false;
 }
 
-void World::SetClumpFreeDofs(ClumpId clump, std::uint8_t dofs) {
+void World::SetClumpFreeDofs(ClumpId clump, std::uint8_t dofs, const Vec3& held_velocity) {
   if (dofs > kAllDofs) {
     throw InputError("clump " + std::to_string(clump) + " free_dofs", std::to_string(dofs),
                      "must combine kClumpMoveX/Y/Z and kClumpRotate (0 .. 15)");
   }
+  if (!IsFinite(held_velocity)) {
+    throw InputError("clump " + std::to_string(clump) + " held_velocity", "not finite",
+                     "must be finite (m/s)");
+  }
   Clumps& c = state_.clumps;
   c.free_dofs.at(clump) = dofs;
+  c.held_velocity.at(clump) = held_velocity;
+  RemoveGuideReaction(dofs, c.force[clump], c.torque[clump]);  // the next step's first kick
   // The locked motion stops now, not after the next step's first drift.
   HoldLockedDofs(c, clump);
   if (!(dofs & kClumpRotate)) {
@@ -287,7 +313,8 @@ double World::ClumpPredict() {
   const Vec3* position_at_build = state_.position_at_build.data();
   double max_sq = 0.0;
   const auto n = static_cast<std::int64_t>(c.size());
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : max_sq)
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : max_sq) \
+    if (n >= kParallelClumps)
   for (std::int64_t k = 0; k < n; ++k) {
     max_sq = std::max(max_sq, PredictClump(c, b, position_at_build, k, dt));
   }
@@ -307,7 +334,8 @@ double World::ClumpIntegrate(std::uint32_t& bad_clump, bool run_on) {
   const Vec3* position_at_build = state_.position_at_build.data();
   const auto n = static_cast<std::int64_t>(c.size());
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(min : bad) \
-    reduction(+ : damping_dissipated, applied_work) reduction(max : max_sq)
+    reduction(+ : damping_dissipated, applied_work) reduction(max : max_sq) \
+    if (n >= kParallelClumps)
   for (std::int64_t k = 0; k < n; ++k) {
     // Gather: the pebbles' forces (already summed over threads by the sphere pass) and their
     // moments about the centre of mass, with the lever arm from the orientation (exact, and
@@ -323,6 +351,7 @@ double World::ClumpIntegrate(std::uint32_t& bad_clump, bool run_on) {
     c.contact_force[k] = contact;
     Vec3 f = contact + c.applied_force[k] + c.mass[k] * gravity;
     if constexpr (kTrackEnergy) applied_work += Dot(c.applied_force[k], c.velocity[k]) * dt;
+    if (c.free_dofs[k] != kAllDofs) RemoveGuideReaction(c.free_dofs[k], f, tq);
     if (alpha > 0.0) {  // engine/local_damping.h
       const double power =
           ApplyLocalDamping(alpha, c.velocity[k], c.angular_velocity[k], f, tq);

@@ -39,6 +39,7 @@ void World::RebuildLists() {
   BuildWallPairs();
   if (state_.lists_valid) TransferHistory(old_pairs, old_wall_pairs, new_slot_of_old);
 
+  AssignBondsToThreads();
   state_.position_at_build = b.position;
   for (WallState& w : state_.walls) w.displacement_at_build = w.displacement;
   max_displacement_sq_ = 0.0;

@@ -1,10 +1,12 @@
 // The step pipeline of World (see world.h): predict → neighbour → contacts → bonds → walls →
 // integrate (the bond stage is in world_bonds.cc, beside the rest of the bonds).
 //
-// Parallel scheme: OpenMP threads take fixed contiguous ranges of pairs (or bodies). A pair
-// writes the force on both of its bodies, so thread 0 writes into the body arrays and thread
-// t > 0 into its own buffer; the integrate stage adds the buffers in thread order. No atomics,
-// no races, and the same thread count always gives the same sums in the same order.
+// Parallel scheme: each OpenMP thread owns one fixed contiguous range of body slots
+// (ThreadBodyRange) in every stage: it integrates those bodies, and takes the contacts and bonds
+// whose first body is one of them (wall contacts are split by their own list). A pair writes
+// the force on both of its bodies, so thread 0 writes into the body arrays and thread t > 0
+// into its own buffer; the integrate stage adds the buffers in thread order. No atomics, no
+// races, and the same thread count always gives the same sums in the same order.
 #include <omp.h>
 
 #include <algorithm>
@@ -124,20 +126,22 @@ void World::ForceStages(RunStatus& status) {
 void World::PredictStage(RunStatus& status) {
   StageClock clock(times_, Stage::kPredict);
   Bodies& b = state_.bodies;
-  const std::size_t n = b.size();
   const double dt = dt_;
+  const std::size_t n = b.size();
   const double travel_ratio_sq =
       model_.options.max_step_travel_ratio * model_.options.max_step_travel_ratio;
   double max_sq = 0.0;
   std::uint32_t runaway = kNoBody;
   const bool has_clumps = !state_.clumps.position.empty();  // no per-body read without clumps
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : max_sq) \
-    reduction(min : runaway)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (has_clumps && b.clump[i] != kNotInClump) continue;  // pebbles follow their clump
-    const Vec3 f = b.force[i], tq = b.torque[i];
-    max_sq = std::max(max_sq, PredictBody(b, state_.position_at_build.data(), i, f, tq, dt,
-                                          travel_ratio_sq, runaway));
+#pragma omp parallel num_threads(threads_) reduction(max : max_sq) reduction(min : runaway)
+  {
+    const auto [begin, end] = ThreadBodyRange(n, omp_get_thread_num(), threads_);
+    for (std::size_t i = begin; i < end; ++i) {
+      if (has_clumps && b.clump[i] != kNotInClump) continue;  // pebbles follow their clump
+      const Vec3 f = b.force[i], tq = b.torque[i];
+      max_sq = std::max(max_sq, PredictBody(b, state_.position_at_build.data(), i, f, tq, dt,
+                                            travel_ratio_sq, runaway));
+    }
   }
   if (!state_.clumps.position.empty()) max_sq = std::max(max_sq, ClumpPredict());
   FinishPredict(max_sq, runaway, status);
@@ -166,7 +170,6 @@ void World::ContactStage(RunStatus& status) {
   Bodies& b = state_.bodies;
   PairList& p = state_.pairs;
   const std::size_t n = b.size();
-  const std::size_t pair_count = p.size();
   const auto shifts = ImageShifts(state_.domain);
   const double dt = dt_;
   const double overlap_ratio = model_.options.max_overlap_ratio;
@@ -180,14 +183,11 @@ void World::ContactStage(RunStatus& status) {
     Vec3* __restrict torque = t == 0 ? b.torque.data() : torque_buffers_[t - 1].data();
     // Thread 0's arrays (the body arrays) were zeroed by the predict stage; buffers by the
     // integrate stage of the previous step.
-    // Each thread takes a contiguous range of first bodies holding about 1/threads of the pairs.
+    // Each thread takes its range of first bodies (ThreadBodyRange), the integrate stage's.
+    // (Splitting by pair count instead balanced the pairs but not the contacts, and moved the
+    // boundary away from the integrate stage's: on the cyclic plate test it was slower.)
+    const auto [body_begin, body_end] = ThreadBodyRange(n, t, threads);
     const std::uint32_t* start = p.start.data();
-    auto body_at = [&](std::size_t pair_index) {
-      return static_cast<std::size_t>(std::lower_bound(start, start + n, pair_index) - start);
-    };
-    const std::size_t body_begin = t == 0 ? 0 : body_at(ChunkBegin(pair_count, t, threads));
-    const std::size_t body_end =
-        t + 1 == threads ? n : body_at(ChunkBegin(pair_count, t + 1, threads));
 
     // Raw pointers: the compiler must not assume the force writes alias the inputs.
     const Vec3* __restrict x = b.position.data();
@@ -402,43 +402,49 @@ void World::IntegrateStage(RunStatus& status, bool run_on) {
   std::uint32_t bad = kNoBody, runaway = kNoBody;
   double damping_dissipated = 0.0, applied_work = 0.0, max_sq = 0.0;
   const bool has_clumps = !state_.clumps.position.empty();  // no per-body read without clumps
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(min : bad, runaway) \
+#pragma omp parallel num_threads(threads_) reduction(min : bad, runaway) \
     reduction(+ : damping_dissipated, applied_work) reduction(max : max_sq)
-  for (std::size_t i = 0; i < n; ++i) {
-    Vec3 f = b.force[i];
-    Vec3 tq = b.torque[i];
-    for (int t = 0; t < buffers; ++t) {
-      f += force_buffers_[t][i];
-      tq += torque_buffers_[t][i];
-      force_buffers_[t][i] = Vec3{};  // ready for the next step's contact stage
-      torque_buffers_[t][i] = Vec3{};
-    }
-    if (has_clumps && b.clump[i] != kNotInClump) {  // a pebble: gathered by ClumpIntegrate
+  {
+    const auto [begin, end] = ThreadBodyRange(n, omp_get_thread_num(), threads_);
+    for (std::size_t i = begin; i < end; ++i) {
+      Vec3 f = b.force[i];
+      Vec3 tq = b.torque[i];
+      for (int t = 0; t < buffers; ++t) {
+        f += force_buffers_[t][i];
+        tq += torque_buffers_[t][i];
+        force_buffers_[t][i] = Vec3{};  // ready for the next step's contact stage
+        torque_buffers_[t][i] = Vec3{};
+      }
+      if (has_clumps && b.clump[i] != kNotInClump) {  // a pebble: gathered by ClumpIntegrate
+        b.force[i] = f;
+        b.torque[i] = tq;
+        continue;
+      }
+      if (b.inv_mass[i] > 0.0) {
+        f += b.applied_force[i] + b.mass[i] * gravity;
+        if constexpr (kTrackEnergy) {
+          applied_work += Dot(b.applied_force[i], b.velocity[i]) * dt;
+        }
+      }
+      if (alpha > 0.0) {  // engine/local_damping.h
+        const double power =
+            ApplyLocalDamping(alpha, b.velocity[i], b.angular_velocity[i], f, tq);
+        if constexpr (kTrackEnergy) damping_dissipated += power * dt;
+      }
       b.force[i] = f;
       b.torque[i] = tq;
-      continue;
-    }
-    if (b.inv_mass[i] > 0.0) {
-      f += b.applied_force[i] + b.mass[i] * gravity;
-      if constexpr (kTrackEnergy) applied_work += Dot(b.applied_force[i], b.velocity[i]) * dt;
-    }
-    if (alpha > 0.0) {  // engine/local_damping.h
-      const double power = ApplyLocalDamping(alpha, b.velocity[i], b.angular_velocity[i], f, tq);
-      if constexpr (kTrackEnergy) damping_dissipated += power * dt;
-    }
-    b.force[i] = f;
-    b.torque[i] = tq;
-    b.velocity[i] += (half_dt * b.inv_mass[i]) * f;
-    b.angular_velocity[i] += (half_dt * b.inv_inertia[i]) * tq;
-    // One test catches a NaN or infinity in any component (inf - inf is NaN as well); a bad
-    // position shows up in the velocity through the forces one step later.
-    const Vec3 vw = b.velocity[i] + b.angular_velocity[i];
-    if (!std::isfinite(vw.x + vw.y + vw.z)) {
-      bad = std::min(bad, static_cast<std::uint32_t>(i));
-    }
-    if (run_on) {
-      max_sq = std::max(max_sq, PredictBody(b, position_at_build, i, f, tq, dt, travel_ratio_sq,
-                                            runaway));
+      b.velocity[i] += (half_dt * b.inv_mass[i]) * f;
+      b.angular_velocity[i] += (half_dt * b.inv_inertia[i]) * tq;
+      // One test catches a NaN or infinity in any component (inf - inf is NaN as well); a bad
+      // position shows up in the velocity through the forces one step later.
+      const Vec3 vw = b.velocity[i] + b.angular_velocity[i];
+      if (!std::isfinite(vw.x + vw.y + vw.z)) {
+        bad = std::min(bad, static_cast<std::uint32_t>(i));
+      }
+      if (run_on) {
+        max_sq = std::max(max_sq, PredictBody(b, position_at_build, i, f, tq, dt,
+                                              travel_ratio_sq, runaway));
+      }
     }
   }
   std::uint32_t bad_clump = kNotInClump;

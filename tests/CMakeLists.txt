@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(engine_tests
   engine/neighbor_search_test.cc
+  engine/spatial_order_test.cc
   engine/snapshot_test.cc
   engine/determinism_test.cc
   engine/bad_input_test.cc

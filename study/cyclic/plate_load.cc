@@ -185,10 +185,12 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
     // nothing. Lifting it off in one step would release the layer's elastic energy at once and
     // shoot the top particles out at metres per second (a fine sphere under a 5 kN contact at
     // kn = 2e7 N/m leaves at about 17 m/s).
-    world.SetClumpAppliedForce(plate, Vec3{0.0, 0.0, gravity_weight});
+    // The plate is driven at exactly unload_speed, every degree of freedom locked at that
+    // velocity (engine: SetClumpFreeDofs with a held velocity), as by a jack. (Lifting it in
+    // runs of 10 steps, so that the steps' passes fuse, measured no faster.)
+    world.SetClumpFreeDofs(plate, 0, Vec3{0.0, 0.0, options.unload_speed});
     const double unload_start = world.time();
     while (world.time() - unload_start < options.max_cycle_time) {
-      world.SetClumpVelocity(plate, Vec3{0.0, 0.0, options.unload_speed});
       const RunStatus status = world.Step();
       if (!status.ok()) {
         result.ok = false;
@@ -199,7 +201,8 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
     }
     r.unload_duration = world.time() - unload_start;
     seated = options.seating_force > 0.0 && result.ok;
-    world.SetClumpAppliedForce(plate, weight_top_up);
+    // Free to fall again (guided vertically, if it was), at rest until released.
+    world.SetClumpFreeDofs(plate, options.guided ? kClumpMoveZ : kAllDofs);
     if (!result.ok) break;
     r.duration = world.time() - cycle_start;
     r.porosity_profile =

@@ -12,9 +12,9 @@
 //      reaches stop_force — the test is driven by force (40 kN over a 300 mm plate is 566 kPa,
 //      the pressure reported; the thesis's 556 kPa is a slip). The plate centre height then is
 //      the cycle's reading; the rut is its drop below the height at first contact (cycle 1);
-//   4. the plate is raised at unload_speed until it touches nothing (the thesis lifts it at
-//      once; doing so releases the layer's elastic energy in one step and launches the top
-//      particles), then put back for the next drop.
+//   4. the plate is driven up at unload_speed, with no other motion, until it touches nothing
+//      (the thesis lifts it at once; doing so releases the layer's elastic energy in one step
+//      and launches the top particles), then put back for the next drop.
 // The plate is a rigid clump, by default guided: it moves only vertically, as the loading plate
 // of a plate-load test under its jack. The thesis's clump was free; a free plate on a layer that
 // heaves round its rim lands tilted on the heave, its centre height then reads the tilt rather

@@ -184,6 +184,61 @@ TEST(WorldEdit, AGuidedClumpMovesOnlyAlongItsFreeAxis) {
   EXPECT_THROW(w.SetClumpFreeDofs(c, 16), InputError);
 }
 
+// A dumbbell clump (two overlapping pebbles) at rest in the middle of an empty box.
+ClumpId AddDumbbell(World& w) {
+  ClumpShapeSpec shape;
+  shape.name = "dumbbell";
+  shape.pebbles = {{{-0.01, 0.0, 0.0}, 0.012}, {{0.01, 0.0, 0.0}, 0.012}};
+  ClumpSpec spec;
+  spec.shape = w.AddClumpShape(shape);
+  spec.position = {0.5, 0.5, 0.5};
+  return w.AddClump(spec);
+}
+
+TEST(WorldEdit, AGuidedClumpIsNotPushedOffItsAxisByASideForce) {
+  // The guide takes the locked components of the force before either half kick: holding the
+  // velocity after the second kick alone let the first one move the clump by dt²·F/(2m) at every
+  // step (here about 1e-9 m per step, 2e-6 m over the run).
+  World w = Empty();
+  const ClumpId c = AddDumbbell(w);
+  w.SetClumpFreeDofs(c, kClumpMoveZ);
+  w.SetClumpAppliedForce(c, {40.0, -25.0, 0.0});
+  const Vec3 start = w.clumps().position[c];
+  ASSERT_TRUE(w.Run(2000).ok());
+  const double t = w.time();
+  EXPECT_EQ(w.clumps().position[c].x, start.x);
+  EXPECT_EQ(w.clumps().position[c].y, start.y);
+  EXPECT_NEAR(w.clumps().position[c].z, start.z - 0.5 * 9.81 * t * t, 1e-9);
+}
+
+TEST(WorldEdit, ADrivenClumpMovesAtItsHeldVelocityWhateverTheForcesAndKeepsItInSnapshots) {
+  World w = Empty();
+  const ClumpId c = AddDumbbell(w);
+  const Vec3 drive{0.0, 0.02, 0.05};
+  w.SetClumpFreeDofs(c, 0, drive);  // nothing free: driven
+  w.SetClumpAppliedForce(c, {40.0, -25.0, 300.0});
+  const Vec3 start = w.clumps().position[c];
+  const Quat q0 = w.clumps().orientation[c];
+  ASSERT_TRUE(w.Run(1500).ok());
+  const std::string path = testing::TempDir() + "/driven.snap";
+  w.SaveSnapshot(path);
+  World restored = World::LoadSnapshot(path);
+  ASSERT_TRUE(w.Run(1500).ok());
+  ASSERT_TRUE(restored.Run(1500).ok());
+  const double t = w.time();
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(w.clumps().position[c][a], start[a] + drive[a] * t, 1e-12) << "axis " << a;
+    EXPECT_EQ(w.clumps().velocity[c][a], drive[a]) << "axis " << a;
+    EXPECT_EQ(restored.clumps().position[c][a], w.clumps().position[c][a]) << "axis " << a;
+  }
+  EXPECT_EQ(w.clumps().orientation[c].w, q0.w);
+  EXPECT_EQ(w.clumps().orientation[c].x, q0.x);
+  // The pebbles move with it.
+  const std::size_t pebble = w.IndexOf(w.PebblesOf(c)[0]);
+  EXPECT_EQ(w.bodies().velocity[pebble].z, drive.z);
+  EXPECT_THROW(w.SetClumpFreeDofs(c, 0, {0.0, std::nan(""), 0.0}), InputError);
+}
+
 // Two spheres of different materials sent at each other, head on, without gravity: one world
 // with the pair inert, one without.
 TEST(WorldEdit, InertMaterialPairsPassThroughEachOtherAndCanBeRestored) {

@@ -133,6 +133,27 @@ TEST(ParallelBondAxial, TensionStiffnessIsBondsInSeries) {
   }
 }
 
+TEST(ParallelBondAxial, EveryBondCountsOnceOnTwoAndThreeThreads) {
+  // Each thread takes the bonds whose first body lies in its range of slots: a bond dropped or
+  // taken twice would change the stiffness, or leave that bond without load.
+  for (int threads : {2, 3}) {
+    SCOPED_TRACE(threads);
+    ChainOptions o;
+    o.threads = threads;
+    Chain c = MakeChain(o);
+    const double force = 1.0;
+    const Vec3 tip0 = PositionOf(c.world, c.ids.back());
+    c.world.SetAppliedForce(c.ids.back(), {force, 0, 0});
+    Settle(c, 20000);
+    const double u = PositionOf(c.world, c.ids.back()).x - tip0.x;
+    const double expected = kBondKn * BondArea() / o.bonds;
+    EXPECT_NEAR(force / u, expected, 2e-3 * expected);
+    for (std::size_t k = 0; k < c.world.bonds().size(); ++k) {
+      EXPECT_NEAR(c.world.BondStateAt(k).normal_force, force, 1e-3 * force) << "bond " << k;
+    }
+  }
+}
+
 TEST(ParallelBondAxial, CompressionAddsTheLinearContactInParallel) {
   ChainOptions o;
   Chain c = MakeChain(o);
