@@ -141,15 +141,19 @@ std::vector<std::uint32_t> NeighborSearch::SpatialOrder(const std::vector<Vec3>&
   // spheres' bonds and the stones' contacts would then be split unevenly among them, and a
   // thread would write forces into memory another core had just written (perf, the cyclic
   // plate test). With slices, every range of slots is a slab of the whole specimen.
+  // With one size level there is nothing to interleave, and the plain cell order (z slowest)
+  // keeps one thread boundary, a horizontal plane, where y-slices have two (one across the
+  // periodic boundary): the 2-thread dense bed ran 4 % slower sliced.
   const Level& coarsest = levels_.front();
-  const auto slices = static_cast<std::size_t>(coarsest.n[1]);
+  const auto slices = levels_.size() > 1 ? static_cast<std::size_t>(coarsest.n[1]) : 1;
   std::vector<std::uint32_t> slice_of(position.size());
   std::vector<std::uint32_t> slice_start(slices + 1, 0);
   for (std::size_t i = 0; i < position.size(); ++i) {
     std::int32_t c[3];
     CellOf(coarsest, position[i], c);
-    slice_of[i] = static_cast<std::uint32_t>(c[1]);
-    slice_start[c[1] + 1]++;
+    const std::uint32_t slice = slices > 1 ? static_cast<std::uint32_t>(c[1]) : 0;
+    slice_of[i] = slice;
+    slice_start[slice + 1]++;
   }
   for (std::size_t s = 1; s <= slices; ++s) slice_start[s] += slice_start[s - 1];
   // Counting sort by slice, stable in (level, cell) order.

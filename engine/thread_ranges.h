@@ -4,7 +4,8 @@
 #pragma once
 
 #include <cstddef>
-#include <utility>
+#include <cstdint>
+#include <vector>
 
 namespace interlock {
 
@@ -13,16 +14,29 @@ inline std::size_t ChunkBegin(std::size_t n, int t, int threads) {
   return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
 }
 
-// Thread t's range of body slots, [first, second). Every per-body stage (predict, contacts by
-// first body, bonds by first body, integrate) uses this one split, so that a thread mostly
-// writes the cache lines its own core wrote last; the spatial order (NeighborSearch::
-// SpatialOrder) makes each range a slab of the whole system, so the work is shared evenly.
-// (Weighting the split by each body's pairs, which the first range has about 10% more of —
-// the pairs across slice boundaries are listed under the lower slot — measured no faster on
-// the cyclic plate test.)
-inline std::pair<std::size_t, std::size_t> ThreadBodyRange(std::size_t bodies, int t,
-                                                           int threads) {
-  return {ChunkBegin(bodies, t, threads), ChunkBegin(bodies, t + 1, threads)};
+// Splits bodies 0..n-1 into `threads` contiguous ranges of about equal work and returns the
+// threads + 1 boundaries; every per-body stage (predict, contacts by first body, bonds by first
+// body, integrate) uses this one split (World::ThreadBodyRange), so that a thread mostly writes
+// the cache lines its own core wrote last, and the spatial order (NeighborSearch::
+// SpatialOrder) makes each range a slab holding its share of every size. A body's work counts
+// as `body_weight` plus the pairs it heads (pair_start: the pair list's CSR index, n + 1
+// entries): the pairs that cross a slice boundary, the periodic one included, are listed under
+// the lower slot, so an equal split by bodies gave the first thread more contacts (about 10 %
+// on the cyclic plate test, and the 2-thread dense bed ran 6 % slower than with a split by
+// pairs).
+inline std::vector<std::size_t> SplitByWork(const std::uint32_t* pair_start, std::size_t n,
+                                            int threads, double body_weight) {
+  std::vector<std::size_t> bounds(threads + 1, n);
+  bounds[0] = 0;
+  const double pairs = n ? static_cast<double>(pair_start[n] - pair_start[0]) : 0.0;
+  const double total = body_weight * static_cast<double>(n) + pairs;
+  double work = 0.0;
+  int t = 1;
+  for (std::size_t i = 0; i < n && t < threads; ++i) {
+    work += body_weight + (pair_start[i + 1] - pair_start[i]);
+    while (t < threads && work >= total * t / threads) bounds[t++] = i + 1;
+  }
+  return bounds;
 }
 
 }  // namespace interlock

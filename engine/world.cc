@@ -371,7 +371,8 @@ void World::Prepare() {
   prepared_ = true;
   if (!state_.lists_valid || rebuild_pending_) RebuildLists();
   rebuild_pending_ = false;
-  AssignBondsToThreads();  // the thread count or the bonds may have changed
+  SplitBodies();           // the thread count or the bonds may have changed
+  AssignBondsToThreads();
   if (!state_.forces_valid) ComputeInitialForces();
 }
 

@@ -183,6 +183,11 @@ class World {
     return state_.domain.Wrap(state_.bodies.position[slot]);
   }
   int thread_count() const { return threads_; }
+  // The body slots [first, second) thread t integrates, and whose contacts and bonds it takes
+  // (after Prepare(); engine/thread_ranges.h SplitByWork).
+  std::pair<std::size_t, std::size_t> ThreadBodyRange(int t) const {
+    return {body_split_.at(t), body_split_.at(t + 1)};
+  }
   double skin() const { return skin_; }
   const StageTimes& stage_times() const { return times_; }
   void ResetStageTimes() { times_ = StageTimes{}; }
@@ -243,6 +248,7 @@ class World {
   template <bool kTrackEnergy>
   void IntegrateStage(RunStatus& status, bool run_on);
   void PredictStage(RunStatus& status);
+  void SplitBodies();           // body_split_ (world_lists.cc)
   void AssignBondsToThreads();  // bond_order_, bond_thread_start_ (world_bonds.cc)
   void FinishPredict(double max_displacement_sq, std::uint32_t runaway, RunStatus& status);
 
@@ -259,6 +265,9 @@ class World {
   std::vector<std::uint8_t> pair_interacts_;    // materials² entries: 0 for inert pairs
   std::vector<LinearCoefficients> wall_table_;  // one per wall
   std::vector<BondCoefficients> bond_table_;    // one per bond type
+  // The work split of every per-body stage: thread t owns body slots body_split_[t] up to
+  // body_split_[t + 1] (SplitBodies). Derived from the pair list, so redone at each rebuild.
+  std::vector<std::size_t> body_split_;
   // The bond stage's work split: thread t takes bonds bond_order_[bond_thread_start_[t]] up to
   // bond_order_[bond_thread_start_[t + 1]], those whose first body lies in its range of slots
   // (the same range the integrate stage gives it), in bond order. Redone when slots change.

@@ -159,13 +159,12 @@ void World::AssignBondsToThreads() {
   // written in the integrate stage: the bond stage then took as long on two threads as on one
   // (perf, the cyclic plate test). So each thread takes the bonds whose first body it owns.
   const BondList& bonds = state_.bonds;
-  const std::size_t n = state_.bodies.size();
   const std::size_t count = bonds.size();
   bond_thread_start_.assign(threads_ + 1, 0);
   std::vector<int> owner(count);
   for (std::size_t k = 0; k < count; ++k) {
     int t = 0;
-    while (t + 1 < threads_ && bonds.slot_a[k] >= ThreadBodyRange(n, t, threads_).second) ++t;
+    while (t + 1 < threads_ && bonds.slot_a[k] >= body_split_[t + 1]) ++t;
     owner[k] = t;
     bond_thread_start_[t + 1]++;
   }

@@ -1,9 +1,18 @@
 // World: neighbour-list rebuilds (wrap, spatial sort, pair lists, history transfer).
 #include <unordered_map>
 
+#include "engine/thread_ranges.h"
 #include "engine/world.h"
 
 namespace interlock {
+namespace {
+
+// The work of a body's own passes (predict, integrate, its bonds) in pairs' worth of the
+// contact stage: on the cyclic plate test the per-body stages and the contacts take about the
+// same time, over 8,700 bodies and 23,600 pairs (engine/thread_ranges.h SplitByWork).
+constexpr double kBodyWorkInPairs = 3.0;
+
+}  // namespace
 
 void World::RebuildLists() {
   StageClock clock(times_, Stage::kNeighbor);
@@ -39,11 +48,23 @@ void World::RebuildLists() {
   BuildWallPairs();
   if (state_.lists_valid) TransferHistory(old_pairs, old_wall_pairs, new_slot_of_old);
 
+  SplitBodies();
   AssignBondsToThreads();
   state_.position_at_build = b.position;
   for (WallState& w : state_.walls) w.displacement_at_build = w.displacement;
   max_displacement_sq_ = 0.0;
   state_.lists_valid = true;
+}
+
+void World::SplitBodies() {
+  const std::size_t n = state_.bodies.size();
+  const std::vector<std::uint32_t>& start = state_.pairs.start;
+  if (start.size() != n + 1) {  // no list yet: an equal split
+    body_split_.resize(threads_ + 1);
+    for (int t = 0; t <= threads_; ++t) body_split_[t] = ChunkBegin(n, t, threads_);
+    return;
+  }
+  body_split_ = SplitByWork(start.data(), n, threads_, kBodyWorkInPairs);
 }
 
 void World::BuildWallPairs() {

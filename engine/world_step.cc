@@ -1,8 +1,8 @@
 // The step pipeline of World (see world.h): predict → neighbour → contacts → bonds → walls →
 // integrate (the bond stage is in world_bonds.cc, beside the rest of the bonds).
 //
-// Parallel scheme: each OpenMP thread owns one fixed contiguous range of body slots
-// (ThreadBodyRange) in every stage: it integrates those bodies, and takes the contacts and bonds
+// Parallel scheme: each OpenMP thread owns one contiguous range of body slots (ThreadBodyRange,
+// fixed between rebuilds) in every stage: it integrates those bodies, and takes the contacts and bonds
 // whose first body is one of them (wall contacts are split by their own list). A pair writes
 // the force on both of its bodies, so thread 0 writes into the body arrays and thread t > 0
 // into its own buffer; the integrate stage adds the buffers in thread order. No atomics, no
@@ -127,7 +127,6 @@ void World::PredictStage(RunStatus& status) {
   StageClock clock(times_, Stage::kPredict);
   Bodies& b = state_.bodies;
   const double dt = dt_;
-  const std::size_t n = b.size();
   const double travel_ratio_sq =
       model_.options.max_step_travel_ratio * model_.options.max_step_travel_ratio;
   double max_sq = 0.0;
@@ -135,7 +134,7 @@ void World::PredictStage(RunStatus& status) {
   const bool has_clumps = !state_.clumps.position.empty();  // no per-body read without clumps
 #pragma omp parallel num_threads(threads_) reduction(max : max_sq) reduction(min : runaway)
   {
-    const auto [begin, end] = ThreadBodyRange(n, omp_get_thread_num(), threads_);
+    const auto [begin, end] = ThreadBodyRange(omp_get_thread_num());
     for (std::size_t i = begin; i < end; ++i) {
       if (has_clumps && b.clump[i] != kNotInClump) continue;  // pebbles follow their clump
       const Vec3 f = b.force[i], tq = b.torque[i];
@@ -169,7 +168,6 @@ void World::ContactStage(RunStatus& status) {
   StageClock clock(times_, Stage::kContacts);
   Bodies& b = state_.bodies;
   PairList& p = state_.pairs;
-  const std::size_t n = b.size();
   const auto shifts = ImageShifts(state_.domain);
   const double dt = dt_;
   const double overlap_ratio = model_.options.max_overlap_ratio;
@@ -184,9 +182,9 @@ void World::ContactStage(RunStatus& status) {
     // Thread 0's arrays (the body arrays) were zeroed by the predict stage; buffers by the
     // integrate stage of the previous step.
     // Each thread takes its range of first bodies (ThreadBodyRange), the integrate stage's.
-    // (Splitting by pair count instead balanced the pairs but not the contacts, and moved the
-    // boundary away from the integrate stage's: on the cyclic plate test it was slower.)
-    const auto [body_begin, body_end] = ThreadBodyRange(n, t, threads);
+    // (Splitting the contacts by pair count alone, with a boundary of their own, was slower on
+    // the cyclic plate test.)
+    const auto [body_begin, body_end] = ThreadBodyRange(t);
     const std::uint32_t* start = p.start.data();
 
     // Raw pointers: the compiler must not assume the force writes alias the inputs.
@@ -390,7 +388,6 @@ template <bool kTrackEnergy>
 void World::IntegrateStage(RunStatus& status, bool run_on) {
   StageClock clock(times_, Stage::kIntegrate);
   Bodies& b = state_.bodies;
-  const std::size_t n = b.size();
   const double half_dt = 0.5 * dt_;
   const double dt = dt_;
   const Vec3 gravity = model_.options.gravity;
@@ -405,7 +402,7 @@ void World::IntegrateStage(RunStatus& status, bool run_on) {
 #pragma omp parallel num_threads(threads_) reduction(min : bad, runaway) \
     reduction(+ : damping_dissipated, applied_work) reduction(max : max_sq)
   {
-    const auto [begin, end] = ThreadBodyRange(n, omp_get_thread_num(), threads_);
+    const auto [begin, end] = ThreadBodyRange(omp_get_thread_num());
     for (std::size_t i = begin; i < end; ++i) {
       Vec3 f = b.force[i];
       Vec3 tq = b.torque[i];

@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <vector>
 
-#include "engine/thread_ranges.h"
 #include "engine/world.h"
 #include "tests/engine/test_support.h"
 
@@ -56,7 +55,7 @@ std::vector<double> SmallShareByThread(const World& world) {
   std::size_t total = 0;
   std::vector<double> share(threads, 0.0);
   for (int t = 0; t < threads; ++t) {
-    const auto [begin, end] = ThreadBodyRange(n, t, threads);
+    const auto [begin, end] = world.ThreadBodyRange(t);
     for (std::size_t i = begin; i < end; ++i) share[t] += radius[i] == kSmall;
   }
   for (std::size_t i = 0; i < n; ++i) total += radius[i] == kSmall;

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 #include <string>
@@ -302,7 +303,12 @@ bool SameMetrics(const std::map<std::string, double>& a, const std::map<std::str
   return true;
 }
 
-TEST(ReposeRun, ClumpsStandSteeperThanSpheresAndRunsRepeat) {
+// The order of the two angles is not asserted: at this size it is within the seed-to-seed
+// scatter (17 December 2026, seeds 1-3 through `interlock run`: spheres 15.1, 16.2 and 19.9
+// degrees, or 16.0, 19.5 and 14.9 after a change of the threads' work split only; the 9-pebble
+// clumps 17.3, 19.7 and 17.1), and a change of summation order alone flipped it for seed 1.
+// Whether clumps stand steeper is issue #3's open question, for large heaps and many seeds.
+TEST(ReposeRun, SmallHeapsOfClumpsAndSpheresSettleAndRunsRepeat) {
   const ReposeTest test;
   const TestOutcome spheres = test.Run(SmallHeap("sphere", 600), 1);
   ASSERT_EQ(spheres.status, EvaluationStatus::kOk) << spheres.message;
@@ -310,9 +316,12 @@ TEST(ReposeRun, ClumpsStandSteeperThanSpheresAndRunsRepeat) {
   ASSERT_EQ(clumps.status, EvaluationStatus::kOk) << clumps.message;
   const double sphere_angle = spheres.metrics.at("angle_of_repose_deg");
   const double clump_angle = clumps.metrics.at("angle_of_repose_deg");
-  EXPECT_GT(clump_angle, sphere_angle + 2.0) << sphere_angle << " vs " << clump_angle;
-  EXPECT_GT(sphere_angle, 10.0);
-  EXPECT_LT(clump_angle, 45.0);
+  std::printf("small heaps: spheres %.2f deg, 9-pebble clumps %.2f deg\n", sphere_angle,
+              clump_angle);
+  for (const double angle : {sphere_angle, clump_angle}) {
+    EXPECT_GT(angle, 10.0);
+    EXPECT_LT(angle, 45.0);
+  }
   for (const TestOutcome* o : {&spheres, &clumps}) {
     EXPECT_EQ(o->metrics.at("settled"), 1.0) << o->message;
     EXPECT_GT(o->metrics.at("heap_height"), 0.08);
