@@ -162,28 +162,6 @@ TEST(WorldEdit, LocalDampingAndThreadsChangeBetweenRuns) {
 namespace interlock {
 namespace {
 
-TEST(WorldEdit, AGuidedClumpMovesOnlyAlongItsFreeAxis) {
-  World w = Empty();
-  ClumpShapeSpec shape;
-  shape.name = "dumbbell";
-  shape.pebbles = {{{-0.01, 0.0, 0.0}, 0.012}, {{0.01, 0.0, 0.0}, 0.012}};
-  ClumpSpec spec;
-  spec.shape = w.AddClumpShape(shape);
-  spec.position = {0.5, 0.5, 0.5};
-  spec.velocity = {1.0, 0.5, 0.0};
-  spec.angular_velocity = {0.0, 3.0, 1.0};
-  const ClumpId c = w.AddClump(spec);
-  w.SetClumpFreeDofs(c, kClumpMoveZ);
-  const Vec3 start = w.clumps().position[c];  // the centre of mass (voxel-integrated)
-  ASSERT_TRUE(w.Run(200).ok());
-  const double t = w.time();
-  EXPECT_NEAR(w.clumps().position[c].x, start.x, 1e-12);
-  EXPECT_NEAR(w.clumps().position[c].y, start.y, 1e-12);
-  EXPECT_NEAR(w.clumps().position[c].z, start.z - 0.5 * 9.81 * t * t, 1e-9);
-  EXPECT_EQ(Norm(w.clumps().angular_velocity[c]), 0.0);
-  EXPECT_THROW(w.SetClumpFreeDofs(c, 16), InputError);
-}
-
 // A dumbbell clump (two overlapping pebbles) at rest in the middle of an empty box.
 ClumpId AddDumbbell(World& w) {
   ClumpShapeSpec shape;
@@ -198,7 +176,7 @@ ClumpId AddDumbbell(World& w) {
 TEST(WorldEdit, AGuidedClumpIsNotPushedOffItsAxisByASideForce) {
   // The guide takes the locked components of the force before either half kick: holding the
   // velocity after the second kick alone let the first one move the clump by dt²·F/(2m) at every
-  // step (here about 1e-9 m per step, 2e-6 m over the run).
+  // step, and the drift added up over the run.
   World w = Empty();
   const ClumpId c = AddDumbbell(w);
   w.SetClumpFreeDofs(c, kClumpMoveZ);
@@ -237,6 +215,22 @@ TEST(WorldEdit, ADrivenClumpMovesAtItsHeldVelocityWhateverTheForcesAndKeepsItInS
   const std::size_t pebble = w.IndexOf(w.PebblesOf(c)[0]);
   EXPECT_EQ(w.bodies().velocity[pebble].z, drive.z);
   EXPECT_THROW(w.SetClumpFreeDofs(c, 0, {0.0, std::nan(""), 0.0}), InputError);
+}
+
+TEST(WorldEdit, AGuidedClumpMovesOnlyAlongItsFreeAxis) {
+  World w = Empty();
+  const ClumpId c = AddDumbbell(w);
+  w.SetClumpVelocity(c, {1.0, 0.5, 0.0});
+  w.SetClumpAngularVelocity(c, {0.0, 3.0, 1.0});
+  w.SetClumpFreeDofs(c, kClumpMoveZ);
+  const Vec3 start = w.clumps().position[c];  // the centre of mass (voxel-integrated)
+  ASSERT_TRUE(w.Run(200).ok());
+  const double t = w.time();
+  EXPECT_NEAR(w.clumps().position[c].x, start.x, 1e-12);
+  EXPECT_NEAR(w.clumps().position[c].y, start.y, 1e-12);
+  EXPECT_NEAR(w.clumps().position[c].z, start.z - 0.5 * 9.81 * t * t, 1e-9);
+  EXPECT_EQ(Norm(w.clumps().angular_velocity[c]), 0.0);
+  EXPECT_THROW(w.SetClumpFreeDofs(c, 16), InputError);
 }
 
 // Two spheres of different materials sent at each other, head on, without gravity: one world

@@ -115,22 +115,28 @@ double SphereMass() { return kDensity * 4.0 / 3.0 * std::numbers::pi * std::pow(
 // Runs until the tip has stopped moving (static equilibrium under local damping).
 void Settle(Chain& c, std::int64_t steps) { ASSERT_TRUE(c.world.Run(steps).ok()); }
 
-TEST(ParallelBondAxial, TensionStiffnessIsBondsInSeries) {
+// Pulls the chain's tip with 1 N until it rests: the stiffness is that of the bonds in series
+// (the contacts open: bonds alone), and every bond carries the load, in tension.
+void ExpectTensionStiffnessIsBondsInSeries(int threads) {
   ChainOptions o;
+  o.threads = threads;
   Chain c = MakeChain(o);
   const double force = 1.0;
   const Vec3 tip0 = PositionOf(c.world, c.ids.back());
   c.world.SetAppliedForce(c.ids.back(), {force, 0, 0});
   Settle(c, 20000);
   const double u = PositionOf(c.world, c.ids.back()).x - tip0.x;
-  const double expected = kBondKn * BondArea() / o.bonds;  // the contacts open: bonds alone
+  const double expected = kBondKn * BondArea() / o.bonds;
   EXPECT_NEAR(force / u, expected, 2e-3 * expected);
-  std::printf("axial tension: K %.6e N/m, k̄n·Ā/n %.6e (%+.4f%%)\n", force / u, expected,
-              100.0 * (force / u / expected - 1.0));
-  // Every bond carries the load, in tension.
+  std::printf("axial tension, %d thread(s): K %.6e N/m, k̄n·Ā/n %.6e (%+.4f%%)\n", threads,
+              force / u, expected, 100.0 * (force / u / expected - 1.0));
   for (std::size_t k = 0; k < c.world.bonds().size(); ++k) {
     EXPECT_NEAR(c.world.BondStateAt(k).normal_force, force, 1e-3 * force) << "bond " << k;
   }
+}
+
+TEST(ParallelBondAxial, TensionStiffnessIsBondsInSeries) {
+  ExpectTensionStiffnessIsBondsInSeries(1);
 }
 
 TEST(ParallelBondAxial, EveryBondCountsOnceOnTwoAndThreeThreads) {
@@ -138,19 +144,7 @@ TEST(ParallelBondAxial, EveryBondCountsOnceOnTwoAndThreeThreads) {
   // taken twice would change the stiffness, or leave that bond without load.
   for (int threads : {2, 3}) {
     SCOPED_TRACE(threads);
-    ChainOptions o;
-    o.threads = threads;
-    Chain c = MakeChain(o);
-    const double force = 1.0;
-    const Vec3 tip0 = PositionOf(c.world, c.ids.back());
-    c.world.SetAppliedForce(c.ids.back(), {force, 0, 0});
-    Settle(c, 20000);
-    const double u = PositionOf(c.world, c.ids.back()).x - tip0.x;
-    const double expected = kBondKn * BondArea() / o.bonds;
-    EXPECT_NEAR(force / u, expected, 2e-3 * expected);
-    for (std::size_t k = 0; k < c.world.bonds().size(); ++k) {
-      EXPECT_NEAR(c.world.BondStateAt(k).normal_force, force, 1e-3 * force) << "bond " << k;
-    }
+    ExpectTensionStiffnessIsBondsInSeries(threads);
   }
 }
 
