@@ -21,9 +21,9 @@ inline std::size_t ChunkBegin(std::size_t n, int t, int threads) {
 // SpatialOrder) makes each range a slab holding its share of every size. A body's work counts
 // as `body_weight` plus the pairs it heads (pair_start: the pair list's CSR index, n + 1
 // entries): the pairs that cross a slice boundary, the periodic one included, are listed under
-// the lower slot, so an equal split by bodies gave the first thread more contacts (about 10 %
-// on the cyclic plate test, and the 2-thread dense bed ran 6 % slower than with a split by
-// pairs).
+// the lower slot, so an equal split by bodies gave the first thread about 10 % more contacts on
+// the cyclic plate test. (On the sliced 2-thread dense bed the weighting took back 2 of the 6 %
+// that slicing with an equal split had cost; the cyclic test ran as fast either way.)
 inline std::vector<std::size_t> SplitByWork(const std::uint32_t* pair_start, std::size_t n,
                                             int threads, double body_weight) {
   std::vector<std::size_t> bounds(threads + 1, n);

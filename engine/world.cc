@@ -369,10 +369,13 @@ void World::Prepare() {
     search_configured_ = true;
   }
   prepared_ = true;
-  if (!state_.lists_valid || rebuild_pending_) RebuildLists();
+  if (!state_.lists_valid || rebuild_pending_) {
+    RebuildLists();  // splits the work among the threads as well
+  } else {
+    SplitBodies();  // the thread count or the bonds may have changed
+    AssignBondsToThreads();
+  }
   rebuild_pending_ = false;
-  SplitBodies();           // the thread count or the bonds may have changed
-  AssignBondsToThreads();
   if (!state_.forces_valid) ComputeInitialForces();
 }
 

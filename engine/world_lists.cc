@@ -57,14 +57,10 @@ void World::RebuildLists() {
 }
 
 void World::SplitBodies() {
-  const std::size_t n = state_.bodies.size();
-  const std::vector<std::uint32_t>& start = state_.pairs.start;
-  if (start.size() != n + 1) {  // no list yet: an equal split
-    body_split_.resize(threads_ + 1);
-    for (int t = 0; t <= threads_; ++t) body_split_[t] = ChunkBegin(n, t, threads_);
-    return;
-  }
-  body_split_ = SplitByWork(start.data(), n, threads_, kBodyWorkInPairs);
+  // Called where the pair list matches the bodies (after a rebuild, or by Prepare() with valid
+  // lists): its CSR index has one entry per body and one more.
+  body_split_ =
+      SplitByWork(state_.pairs.start.data(), state_.bodies.size(), threads_, kBodyWorkInPairs);
 }
 
 void World::BuildWallPairs() {

@@ -1,12 +1,13 @@
 // The step pipeline of World (see world.h): predict → neighbour → contacts → bonds → walls →
 // integrate (the bond stage is in world_bonds.cc, beside the rest of the bonds).
 //
-// Parallel scheme: each OpenMP thread owns one contiguous range of body slots (ThreadBodyRange,
-// fixed between rebuilds) in every stage: it integrates those bodies, and takes the contacts and bonds
-// whose first body is one of them (wall contacts are split by their own list). A pair writes
-// the force on both of its bodies, so thread 0 writes into the body arrays and thread t > 0
-// into its own buffer; the integrate stage adds the buffers in thread order. No atomics, no
-// races, and the same thread count always gives the same sums in the same order.
+// Parallel scheme: each OpenMP thread owns one contiguous range of body slots
+// (ThreadBodyRange, fixed between rebuilds) in every stage: it integrates those bodies, and
+// takes the contacts and bonds whose first body is one of them (wall contacts are split by
+// their own list). A pair writes the force on both of its bodies, so thread 0 writes into the
+// body arrays and thread t > 0 into its own buffer; the integrate stage adds the buffers in
+// thread order. No atomics, no races, and the same thread count always gives the same sums in
+// the same order.
 #include <omp.h>
 
 #include <algorithm>
