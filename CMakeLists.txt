@@ -34,15 +34,6 @@ find_package(OpenMP REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 
-# Version and git revision baked into the binary for provenance.
-execute_process(COMMAND git rev-parse --short HEAD
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE INTERLOCK_GIT_REVISION
-                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT INTERLOCK_GIT_REVISION)
-  set(INTERLOCK_GIT_REVISION "unknown")
-endif()
-
 add_subdirectory(engine)
 # Component folders each own their CMakeLists.txt (one target per folder).
 # INTERLOCK_SKIP_COMPONENTS (a list, e.g. "study/morphology;morphology") leaves folders out of a

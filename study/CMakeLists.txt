@@ -1,5 +1,16 @@
 # study/: scenes, virtual lab tests, the study runner and the `interlock` command line.
-configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/study/version.h @ONLY)
+# The version header names the git revision being built; it is regenerated at every build
+# (cmake/write_version_header.cmake), not once at configure time, and rewritten only when the
+# revision changes.
+set(INTERLOCK_VERSION_HEADER ${PROJECT_BINARY_DIR}/generated/study/version.h)
+add_custom_target(interlock_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DTEMPLATE=${CMAKE_CURRENT_SOURCE_DIR}/version.h.in -DOUTPUT=${INTERLOCK_VERSION_HEADER}
+          -DPROJECT_VERSION=${PROJECT_VERSION}
+          -P ${PROJECT_SOURCE_DIR}/cmake/write_version_header.cmake
+  BYPRODUCTS ${INTERLOCK_VERSION_HEADER}
+  COMMENT "Version header with the git revision"
+  VERBATIM)
 # The default study of `interlock demo` (a small gradation optimization), compiled in.
 set(INTERLOCK_DEFAULT_STUDY_FILE ${PROJECT_SOURCE_DIR}/configs/optimize-demo.json)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${INTERLOCK_DEFAULT_STUDY_FILE})
@@ -39,6 +50,7 @@ add_library(interlock_study
   runner/mpi_session.cc
 )
 target_include_directories(interlock_study PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+add_dependencies(interlock_study interlock_version)
 target_link_libraries(interlock_study PUBLIC interlock_engine interlock_config interlock_store
                       interlock_optimizers interlock_rut_fit fmt::fmt)
 # Component libraries built from their own folders when present.
@@ -63,4 +75,5 @@ add_executable(interlock
   cli/study_commands.cc
   cli/suite.cc
 )
+add_dependencies(interlock interlock_version)
 target_link_libraries(interlock PRIVATE interlock_study interlock_reports CLI11::CLI11 fmt::fmt)

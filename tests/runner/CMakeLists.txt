@@ -5,7 +5,8 @@ add_executable(runner_tests
   optimize_stages_test.cc
 )
 target_link_libraries(runner_tests PRIVATE interlock_study interlock_reports GTest::gtest_main)
-target_compile_definitions(runner_tests PRIVATE INTERLOCK_CLI="$<TARGET_FILE:interlock>")
+target_compile_definitions(runner_tests PRIVATE INTERLOCK_CLI="$<TARGET_FILE:interlock>"
+                           INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # mpirun for the MPI test (OpenMPI from scripts/setup-deps); empty if MPI was not found.
 find_package(MPI COMPONENTS CXX)
 target_compile_definitions(runner_tests PRIVATE INTERLOCK_MPIEXEC="${MPIEXEC_EXECUTABLE}")

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cctype>
 #include <cstdlib>
 #include <chrono>
 #include <cstdio>
@@ -50,6 +51,25 @@ fs::path TempDir(const std::string& name) {
 fs::path WriteFile(const fs::path& path, const std::string& text) {
   std::ofstream(path) << text;
   return path;
+}
+
+// The revision is read at every build, not once at configure time: a binary built after a
+// commit names that commit (the provenance every result store records).
+TEST(Cli, VersionNamesTheCommitTheBinaryWasBuiltFrom) {
+  const std::string git = std::string("git -C ") + INTERLOCK_SOURCE_DIR + " rev-parse --short HEAD";
+  FILE* pipe = popen((git + " 2>/dev/null").c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::array<char, 128> buf{};
+  const std::size_t n = fread(buf.data(), 1, buf.size() - 1, pipe);
+  if (pclose(pipe) != 0 || n == 0) GTEST_SKIP() << "not a git checkout";
+  std::string revision(buf.data(), n);
+  while (!revision.empty() && std::isspace(static_cast<unsigned char>(revision.back()))) {
+    revision.pop_back();
+  }
+  const Result r = RunCli("--version");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("(" + revision), std::string::npos)
+      << r.output << " (the tree is at " << revision << "; rebuild after a commit)";
 }
 
 TEST(Cli, MalformedJsonIsExitTwoWithLineAndColumn) {
