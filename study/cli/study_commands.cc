@@ -69,6 +69,11 @@ StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs
   if (!a.quiet) {
     fmt::print("{}: {} evaluations ({} computed, {} from the store) in {:.2f} s\n", spec.name,
                outcome.evaluations, outcome.computed, outcome.reused, outcome.wall_seconds);
+    if (outcome.replicates_reused > 0) {
+      fmt::print("resumed: {} replicate(s) of evaluations the earlier session left incomplete "
+                 "came from the store\n",
+                 outcome.replicates_reused);
+    }
     if (!outcome.termination.empty()) fmt::print("search: {}\n", outcome.termination);
     if (outcome.best_index >= 0) {
       std::string point;

@@ -95,7 +95,9 @@ class Evaluator {
                                           const std::vector<std::string>& phases) {
     std::vector<std::int64_t> indices(points.size(), -1);
     std::vector<EvaluationRecord> pending;  // records still to run, in order
+    std::vector<std::string> pending_key;   // their keys
     std::vector<std::size_t> pending_slot;  // their position in `points`
+    std::vector<std::size_t> awaiting;      // their replicates still running
     std::vector<ReplicateTask> tasks;
     std::map<std::string, std::size_t> pending_by_key;  // a point repeated within the batch
     std::vector<std::pair<std::size_t, std::size_t>> repeats;  // (slot, pending index)
@@ -136,19 +138,30 @@ class Evaluator {
         }
       }
       const nlohmann::json parameters = ParametersAt(spec_, points[p]);
+      std::size_t running = 0;
       for (std::size_t r = 0; r < record.replicates.size(); ++r) {
+        // A replicate that finished in an earlier session of a study stopped before this
+        // evaluation was complete is taken from the store, not run again.
+        if (const ReplicateResult* done = store_.FindReplicate(key, r)) {
+          record.replicates[r] = *done;
+          ++replicates_reused_;
+          continue;
+        }
         tasks.push_back({spec_.test.name, parameters, record.replicates[r].seed});
         slot_of_task.emplace_back(pending.size(), r);
+        ++running;
       }
       pending_by_key[key] = pending.size();
       pending.push_back(std::move(record));
+      pending_key.push_back(key);
       pending_slot.push_back(p);
+      awaiting.push_back(running);
     }
     // Each record is stored as soon as its replicates are in and every record before it in
     // the batch is stored: finished work reaches the journal while the rest still runs, and the
-    // store's order is the points' order, whatever order the runs finished in.
-    std::vector<std::size_t> awaiting(pending.size());
-    for (std::size_t k = 0; k < pending.size(); ++k) awaiting[k] = pending[k].replicates.size();
+    // store's order is the points' order, whatever order the runs finished in. A replicate
+    // that finishes while its record must still wait is journaled on its own at once
+    // (AppendReplicate), so that stopping the study loses no finished run.
     std::vector<std::int64_t> pending_index(pending.size(), -1);
     std::size_t stored_count = 0;
     auto store_record = [&](std::size_t k) {
@@ -180,8 +193,11 @@ class Evaluator {
       }
       if (rep.status == EvaluationStatus::kOk) rep.value = it->second;
       --awaiting[k];
+      if (awaiting[k] > 0 || k != stored_count) store_.AppendReplicate({pending_key[k], r, rep});
       while (stored_count < pending.size() && awaiting[stored_count] == 0) store_record(stored_count++);
     };
+    // Records whose replicates all came from the store.
+    while (stored_count < pending.size() && awaiting[stored_count] == 0) store_record(stored_count++);
     const auto start = std::chrono::steady_clock::now();
     runner_.Run(tasks, on_done);
     const double batch_seconds =
@@ -282,6 +298,8 @@ class Evaluator {
   std::int64_t used() const { return used_; }
   std::int64_t computed() const { return computed_; }
   std::int64_t reused() const { return reused_; }
+  // Replicates of evaluations left incomplete by an earlier session, taken from the store.
+  std::int64_t replicates_reused() const { return replicates_reused_; }
   double test_seconds() const { return test_seconds_; }
   std::string BestText() const {
     const EvaluationRecord* b = best();
@@ -320,6 +338,7 @@ class Evaluator {
   double best_score_ = 0.0;
   std::int64_t best_index_ = -1;
   std::int64_t used_ = 0, computed_ = 0, reused_ = 0;  // used_ = computed_ + reused_
+  std::int64_t replicates_reused_ = 0;
   std::set<std::string> seen_;  // keys of the points used in this session
   double test_seconds_ = 0.0;
 };
@@ -791,6 +810,7 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
     outcome.best_point = best->point;
   }
   std::int64_t used = evaluator.used(), computed = evaluator.computed(), reused = evaluator.reused();
+  std::int64_t replicates_reused = evaluator.replicates_reused();
   double test_seconds = evaluator.test_seconds();
   std::string best_text = evaluator.BestText();
 
@@ -841,6 +861,7 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
     used += confirmer.used();
     computed += confirmer.computed();
     reused += confirmer.reused();
+    replicates_reused += confirmer.replicates_reused();
     test_seconds += confirmer.test_seconds();
     if (best) {
       outcome.best_index = best->index;
@@ -858,6 +879,7 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
   outcome.evaluations = used;
   outcome.computed = computed;
   outcome.reused = reused;
+  outcome.replicates_reused = replicates_reused;
   outcome.store_path = store->path();
   outcome.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   outcome.framework_seconds = outcome.wall_seconds - test_seconds;

@@ -37,6 +37,9 @@ struct StudyOutcome {
   std::int64_t evaluations = 0;  // evaluations the study used (computed + from the store)
   std::int64_t computed = 0;     // run in this session
   std::int64_t reused = 0;       // answered from the store
+  // Replicates taken from the store for evaluations an earlier session left incomplete (the
+  // evaluation itself counts as computed).
+  std::int64_t replicates_reused = 0;
   std::int64_t best_index = -1;  // store index of the best evaluation
   double best_value = 0.0;       // its objective (calibrate: the metric's value)
   std::vector<double> best_point;

@@ -53,6 +53,15 @@ struct EvaluationRecord {
   std::string Key() const;
 };
 
+// A replicate that finished while the rest of its evaluation had not: journaled at once, so that
+// a study stopped before the evaluation is complete does not run it again on resume (a
+// replicate of a 500-cycle plate test is most of an hour).
+struct FinishedReplicate {
+  std::string evaluation_key;  // EvaluationRecord::Key() of its evaluation
+  std::uint64_t replicate = 0;  // its position in EvaluationRecord::replicates
+  ReplicateResult result;
+};
+
 // "confirm" and "reference…": the phases an optimize study's confirmation stage runs at its own
 // fidelity (StudySpec::confirm).
 bool IsConfirmationPhase(const std::string& phase);

@@ -20,7 +20,7 @@ namespace {
 
 constexpr std::uint32_t kRecordMagic = 0x314a4c49;  // "ILJ1" read as little-endian bytes
 constexpr std::size_t kRecordHeaderSize = 24;
-constexpr std::uint32_t kMaxRecordType = static_cast<std::uint32_t>(JournalRecordType::kFinish);
+constexpr std::uint32_t kMaxRecordType = static_cast<std::uint32_t>(JournalRecordType::kReplicate);
 
 std::uint32_t LoadU32(const char* p) {
   std::uint32_t value = 0;

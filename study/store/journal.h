@@ -28,6 +28,7 @@ enum class JournalRecordType : std::uint32_t {
   kEvaluation = 3,  // an EvaluationRecord
   kBest = 4,        // best index (i64)
   kFinish = 5,      // finished time (string)
+  kReplicate = 6,   // a FinishedReplicate of an evaluation not yet stored (journal format 2)
 };
 
 struct JournalRecord {

@@ -2,6 +2,7 @@
 
 #include <bit>
 #include <limits>
+#include <unordered_set>
 
 namespace interlock {
 
@@ -130,26 +131,7 @@ void EncodeEvaluation(const EvaluationRecord& record, ByteWriter& writer) {
   writer.PutString(record.message);
   writer.PutF64(record.wall_seconds);
   writer.PutU64(record.replicates.size());
-  for (const ReplicateResult& replicate : record.replicates) {
-    writer.PutU64(replicate.seed);
-    writer.PutF64(replicate.value);
-    writer.PutU64(replicate.metrics.size());
-    for (const auto& [name, value] : replicate.metrics) {
-      writer.PutString(name);
-      writer.PutF64(value);
-    }
-    writer.PutU64(replicate.series.size());
-    for (const TimeSeries& series : replicate.series) {
-      writer.PutString(series.name);
-      writer.PutString(series.x_label);
-      writer.PutString(series.y_label);
-      EncodeDoubles(series.x, writer);
-      EncodeDoubles(series.y, writer);
-    }
-    writer.PutF64(replicate.wall_seconds);
-    writer.PutU32(static_cast<std::uint32_t>(replicate.status));
-    writer.PutString(replicate.message);
-  }
+  for (const ReplicateResult& replicate : record.replicates) EncodeReplicate(replicate, writer);
 }
 
 EvaluationRecord DecodeEvaluation(ByteReader& reader) {
@@ -166,27 +148,52 @@ EvaluationRecord DecodeEvaluation(ByteReader& reader) {
   record.message = reader.GetString();
   record.wall_seconds = reader.GetF64();
   record.replicates.resize(reader.GetCount(8));
-  for (ReplicateResult& replicate : record.replicates) {
-    replicate.seed = reader.GetU64();
-    replicate.value = reader.GetF64();
-    const std::size_t metric_count = reader.GetCount(16);
-    for (std::size_t i = 0; i < metric_count; ++i) {
-      std::string name = reader.GetString();
-      replicate.metrics[std::move(name)] = reader.GetF64();
-    }
-    replicate.series.resize(reader.GetCount(40));
-    for (TimeSeries& series : replicate.series) {
-      series.name = reader.GetString();
-      series.x_label = reader.GetString();
-      series.y_label = reader.GetString();
-      series.x = DecodeDoubles(reader);
-      series.y = DecodeDoubles(reader);
-    }
-    replicate.wall_seconds = reader.GetF64();
-    replicate.status = DecodeStatus(reader);
-    replicate.message = reader.GetString();
-  }
+  for (ReplicateResult& replicate : record.replicates) replicate = DecodeReplicate(reader);
   return record;
+}
+
+void EncodeReplicate(const ReplicateResult& replicate, ByteWriter& writer) {
+  writer.PutU64(replicate.seed);
+  writer.PutF64(replicate.value);
+  writer.PutU64(replicate.metrics.size());
+  for (const auto& [name, value] : replicate.metrics) {
+    writer.PutString(name);
+    writer.PutF64(value);
+  }
+  writer.PutU64(replicate.series.size());
+  for (const TimeSeries& series : replicate.series) {
+    writer.PutString(series.name);
+    writer.PutString(series.x_label);
+    writer.PutString(series.y_label);
+    EncodeDoubles(series.x, writer);
+    EncodeDoubles(series.y, writer);
+  }
+  writer.PutF64(replicate.wall_seconds);
+  writer.PutU32(static_cast<std::uint32_t>(replicate.status));
+  writer.PutString(replicate.message);
+}
+
+ReplicateResult DecodeReplicate(ByteReader& reader) {
+  ReplicateResult replicate;
+  replicate.seed = reader.GetU64();
+  replicate.value = reader.GetF64();
+  const std::size_t metric_count = reader.GetCount(16);
+  for (std::size_t i = 0; i < metric_count; ++i) {
+    std::string name = reader.GetString();
+    replicate.metrics[std::move(name)] = reader.GetF64();
+  }
+  replicate.series.resize(reader.GetCount(40));
+  for (TimeSeries& series : replicate.series) {
+    series.name = reader.GetString();
+    series.x_label = reader.GetString();
+    series.y_label = reader.GetString();
+    series.x = DecodeDoubles(reader);
+    series.y = DecodeDoubles(reader);
+  }
+  replicate.wall_seconds = reader.GetF64();
+  replicate.status = DecodeStatus(reader);
+  replicate.message = reader.GetString();
+  return replicate;
 }
 
 }  // namespace interlock
@@ -195,7 +202,8 @@ namespace interlock {
 namespace {
 
 constexpr const char* kJournalFormat = "interlock-journal";
-constexpr std::uint32_t kJournalFormatVersion = 1;
+// 2 added the kReplicate record; a version-1 journal is read (and resumed) as it is.
+constexpr std::uint32_t kJournalFormatVersion = 2;
 
 }  // namespace
 
@@ -221,6 +229,14 @@ std::string EncodeEvaluation(const EvaluationRecord& record) {
   return std::move(writer.bytes());
 }
 
+std::string EncodeFinishedReplicate(const FinishedReplicate& finished) {
+  ByteWriter writer;
+  writer.PutString(finished.evaluation_key);
+  writer.PutU64(finished.replicate);
+  EncodeReplicate(finished.result, writer);
+  return std::move(writer.bytes());
+}
+
 std::string EncodeBest(std::int64_t best_index) {
   ByteWriter writer;
   writer.PutI64(best_index);
@@ -241,6 +257,9 @@ std::vector<JournalRecord> JournalRecordsOf(const StoreContents& contents) {
   }
   for (const EvaluationRecord& record : contents.evaluations) {
     records.push_back({JournalRecordType::kEvaluation, EncodeEvaluation(record)});
+  }
+  for (const FinishedReplicate& finished : contents.finished_replicates) {
+    records.push_back({JournalRecordType::kReplicate, EncodeFinishedReplicate(finished)});
   }
   if (contents.best_index >= 0) {
     records.push_back({JournalRecordType::kBest, EncodeBest(contents.best_index)});
@@ -297,13 +316,30 @@ StoreContents ReplayJournal(const JournalScan& scan, const std::string& path) {
         case JournalRecordType::kFinish:
           contents.finished = reader.GetString();
           break;
+        case JournalRecordType::kReplicate: {
+          FinishedReplicate finished;
+          finished.evaluation_key = reader.GetString();
+          finished.replicate = reader.GetU64();
+          finished.result = DecodeReplicate(reader);
+          contents.finished_replicates.push_back(std::move(finished));
+          break;
+        }
       }
       if (!reader.AtEnd()) throw StoreError("trailing bytes");
     } catch (const StoreError& error) {
       throw StoreError(path + " is damaged: record " + std::to_string(i) + ": " + error.what());
     }
   }
+  DropStoredReplicates(contents);
   return contents;
+}
+
+void DropStoredReplicates(StoreContents& contents) {
+  std::unordered_set<std::string> stored;
+  for (const EvaluationRecord& evaluation : contents.evaluations) stored.insert(evaluation.Key());
+  std::erase_if(contents.finished_replicates, [&](const FinishedReplicate& finished) {
+    return stored.contains(finished.evaluation_key);
+  });
 }
 
 }  // namespace interlock

@@ -53,6 +53,8 @@ void EncodeProvenance(const Provenance& provenance, ByteWriter& writer);
 Provenance DecodeProvenance(ByteReader& reader);
 void EncodeEvaluation(const EvaluationRecord& record, ByteWriter& writer);
 EvaluationRecord DecodeEvaluation(ByteReader& reader);
+void EncodeReplicate(const ReplicateResult& replicate, ByteWriter& writer);
+ReplicateResult DecodeReplicate(ByteReader& reader);
 
 // The journal's records for a store: the header (format, config, its hash, study name), then
 // what `contents` already holds (sessions, evaluations, best, finished), for a journal rebuilt
@@ -61,11 +63,16 @@ std::vector<JournalRecord> JournalRecordsOf(const StoreContents& contents);
 std::string EncodeJournalHeader(const StoreContents& contents);
 std::string EncodeSession(const Provenance& provenance);
 std::string EncodeEvaluation(const EvaluationRecord& record);
+std::string EncodeFinishedReplicate(const FinishedReplicate& finished);
 std::string EncodeBest(std::int64_t best_index);
 std::string EncodeFinish(const std::string& finished_time);
 
 // Replays a journal into the contents it describes. StoreError naming `path` if a record is
 // malformed or out of order (an evaluation whose index is not the next one).
+// Finished replicates of evaluations the journal also stores whole are dropped.
 StoreContents ReplayJournal(const JournalScan& scan, const std::string& path);
+
+// Drops the finished replicates whose evaluation `contents` holds.
+void DropStoredReplicates(StoreContents& contents);
 
 }  // namespace interlock

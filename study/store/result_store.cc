@@ -44,6 +44,17 @@ void RemoveIfPresent(const std::string& path) {
   if (error) throw StoreError("cannot remove " + path + ": " + error.message());
 }
 
+// A time series whose x and y differ in length is refused before anything is written.
+void CheckSeries(const ReplicateResult& replicate) {
+  for (const TimeSeries& series : replicate.series) {
+    if (series.x.size() != series.y.size()) {
+      throw StoreError("cannot store time series '" + series.name + "': x has " +
+                       std::to_string(series.x.size()) + " values and y " +
+                       std::to_string(series.y.size()));
+    }
+  }
+}
+
 class FileResultStore final : public ResultStore {
  public:
   FileResultStore(StorePaths paths, StoreContents contents, std::optional<JournalWriter> journal,
@@ -80,24 +91,36 @@ class FileResultStore final : public ResultStore {
 
   const EvaluationRecord& Append(EvaluationRecord record) override {
     JournalWriter& journal = Writable("append an evaluation");
-    for (const ReplicateResult& replicate : record.replicates) {
-      for (const TimeSeries& series : replicate.series) {
-        if (series.x.size() != series.y.size()) {
-          throw StoreError("cannot store time series '" + series.name + "': x has " +
-                           std::to_string(series.x.size()) + " values and y " +
-                           std::to_string(series.y.size()));
-        }
-      }
-    }
+    for (const ReplicateResult& replicate : record.replicates) CheckSeries(replicate);
     record.index = static_cast<std::int64_t>(contents_.evaluations.size());
     // Durable first; memory changes only once the record is safe in the journal.
     journal.Append(JournalRecordType::kEvaluation, EncodeEvaluation(record));
-    keys_.emplace(record.Key(), contents_.evaluations.size());
+    std::string key = record.Key();
+    std::erase_if(contents_.finished_replicates,
+                  [&](const FinishedReplicate& finished) { return finished.evaluation_key == key; });
+    keys_.emplace(std::move(key), contents_.evaluations.size());
     contents_.evaluations.push_back(std::move(record));
     contents_.finished.clear();
     dirty_ = true;
     MaybeCheckpoint();
     return contents_.evaluations.back();
+  }
+
+  void AppendReplicate(const FinishedReplicate& finished) override {
+    JournalWriter& journal = Writable("append a replicate");
+    CheckSeries(finished.result);
+    journal.Append(JournalRecordType::kReplicate, EncodeFinishedReplicate(finished));
+    contents_.finished_replicates.push_back(finished);
+  }
+
+  const ReplicateResult* FindReplicate(const std::string& evaluation_key,
+                                       std::size_t replicate) const override {
+    // The last one stored wins (a replicate run again after a failed Append of its evaluation).
+    for (auto it = contents_.finished_replicates.rbegin();
+         it != contents_.finished_replicates.rend(); ++it) {
+      if (it->evaluation_key == evaluation_key && it->replicate == replicate) return &it->result;
+    }
+    return nullptr;
   }
 
   void SetBest(std::int64_t evaluation_index) override {

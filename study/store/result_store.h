@@ -2,7 +2,8 @@
 //
 // Files in the study directory DIR (layout in detail: docs/results-layout.md):
 //   DIR/results.journal  append-only log, the source of truth: one checksummed record per
-//                        finished evaluation (and per session start, best point, finish),
+//                        finished evaluation (and per session start, best point, finish, and
+//                        per replicate that finished before the rest of its evaluation),
 //                        each written with one pwrite() before Append returns, and synced to
 //                        disk (fdatasync) as StoreOptions says
 //   DIR/results.h5       the readable store, rebuilt from memory into results.h5.tmp and renamed
@@ -129,6 +130,14 @@ class ResultStore {
   // does not throw here (the evaluation is safe in the journal): it is retried at the next
   // checkpoint, reported by last_checkpoint_error(), and thrown by Finish().
   virtual const EvaluationRecord& Append(EvaluationRecord record) = 0;
+  // Stores one replicate of an evaluation that is not complete yet, durably (in the journal
+  // only: results.h5 holds whole evaluations), so that a study stopped before the evaluation is
+  // complete does not run that replicate again. Append of its evaluation supersedes it.
+  virtual void AppendReplicate(const FinishedReplicate& finished) = 0;
+  // A replicate stored by AppendReplicate (in this or an earlier session) whose evaluation is
+  // not stored yet; nullptr if none.
+  virtual const ReplicateResult* FindReplicate(const std::string& evaluation_key,
+                                               std::size_t replicate) const = 0;
   virtual void SetBest(std::int64_t evaluation_index) = 0;
   // Marks the study finished (provenance.finished) and writes everything out.
   virtual void Finish(const std::string& finished_time) = 0;

@@ -22,6 +22,9 @@ struct StoreContents {
   // that a study resumed on another machine or build keeps the record of both.
   std::vector<Provenance> sessions;
   std::vector<EvaluationRecord> evaluations;
+  // Replicates that finished before their evaluation did (kept in the journal only; results.h5
+  // holds whole evaluations). Those whose evaluation is stored are dropped on replay.
+  std::vector<FinishedReplicate> finished_replicates;
   std::int64_t best_index = -1;
   std::string finished;  // ISO 8601 UTC of Finish(); "" while the study runs
 

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <cstdlib>
@@ -15,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "study/store/journal.h"
 #include "study/store/result_store.h"
 
 namespace interlock {
@@ -163,6 +165,58 @@ TEST(Cli, StudyKilledWithSigkillResumesToTheUninterruptedResult) {
     ASSERT_EQ(resumed.status, 0) << resumed.output;
     EXPECT_EQ(Essentials(out), expected) << "after a kill at " << delay_s << " s";
   }
+}
+
+// Killed while an evaluation's later replicates still run, a study keeps the ones that finished:
+// the resumed study runs only the rest and ends with the uninterrupted study's results. The
+// kill comes once the journal holds a finished replicate, not after a guessed delay.
+TEST(Cli, AStudyKilledBetweenReplicatesRunsOnlyTheRestOnResume) {
+  const fs::path dir = TempDir("replicates");
+  const fs::path config = WriteFile(dir / "single.json", R"({
+    "name": "slow-replicates", "kind": "single",
+    "test": {"name": "analytic", "parameters": {"function": "rosenbrock", "x": [0.3, 0.2],
+                                                "noise_std": 0.1, "delay_s": 1.0}},
+    "replicates": {"count": 3, "base_seed": 5}
+  })");
+  const Result whole = RunCli("run " + config.string() + " --quiet --out " + (dir / "whole").string());
+  ASSERT_EQ(whole.status, 0) << whole.output;
+
+  const fs::path out = dir / "killed";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string out_s = out.string(), config_s = config.string();
+    execl(INTERLOCK_CLI, INTERLOCK_CLI, "run", config_s.c_str(), "--quiet", "--out",
+          out_s.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  auto journaled_replicates = [&] {
+    try {
+      const JournalScan scan = ScanJournal((out / "results.journal").string());
+      return std::count_if(scan.records.begin(), scan.records.end(), [](const JournalRecord& r) {
+        return r.type == JournalRecordType::kReplicate;
+      });
+    } catch (const StoreError&) {
+      return std::ptrdiff_t{0};  // not written yet
+    }
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (journaled_replicates() == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the study finished before it could be killed";
+  ASSERT_GE(journaled_replicates(), 1);
+  EXPECT_EQ(ResultStore::OpenReadOnly(out.string())->evaluations().size(), 0u);
+
+  const Result resumed = RunCli("run " + config.string() + " --resume --out " + out.string());
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("replicate(s) of evaluations the earlier session left incomplete"),
+            std::string::npos)
+      << resumed.output;
+  EXPECT_EQ(Essentials(out), Essentials(dir / "whole"));
 }
 
 // Under mpirun the runs spread over the ranks (rank 0 keeps the store) and the results equal a

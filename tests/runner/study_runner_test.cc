@@ -56,6 +56,47 @@ TEST(StudyRunner, RerunWithResumeRecomputesNothing) {
   EXPECT_EQ(again.best_value, first.best_value);
 }
 
+// A replicate journaled on its own (it finished while its evaluation was incomplete, and then
+// the study stopped) is taken from the store on resume, not run again: the evaluation reports
+// the stored value, one the test itself could never produce, and runs only the other two.
+TEST(StudyRunner, AReplicateFinishedBeforeAStopIsNotRunAgainOnResume) {
+  const std::string text = R"({
+    "name": "three-replicates", "kind": "single",
+    "test": {"name": "analytic", "parameters": {"function": "sphere", "x": [0.5, 0.5],
+                                                "noise_std": 0.1}},
+    "replicates": {"count": 3, "base_seed": 1}
+  })";
+  const std::string dir = TempDir("replicate-resume");
+  EvaluationRecord probe;  // the key the runner gives the study's one evaluation
+  probe.phase = "single";
+  probe.replicates.resize(3);
+  for (std::size_t r = 0; r < 3; ++r) probe.replicates[r].seed = 1 + r;
+  ReplicateResult stored;
+  stored.seed = 2;
+  stored.value = -1234.5;
+  stored.metrics["value"] = -1234.5;
+  {
+    auto store = ResultStore::Open(dir, text, "three-replicates", Provenance{}, OpenMode::kCreate);
+    store->AppendReplicate({probe.Key(), 1, stored});
+  }
+  const StudyOutcome resumed = RunText(text, dir, OpenMode::kResume);
+  EXPECT_EQ(resumed.replicates_reused, 1);
+  EXPECT_EQ(resumed.computed, 1);
+  const auto store = ResultStore::OpenReadOnly(resumed.store_path);
+  ASSERT_EQ(store->evaluations().size(), 1u);
+  const EvaluationRecord& e = store->evaluations()[0];
+  ASSERT_EQ(e.replicates.size(), 3u);
+  EXPECT_EQ(e.replicates[1].value, -1234.5);
+  EXPECT_EQ(store->FindReplicate(probe.Key(), 1), nullptr);  // superseded by the evaluation
+  // The other two ran, as in a study never stopped.
+  const StudyOutcome fresh = RunText(text, TempDir("replicate-fresh"));
+  const auto fresh_store = ResultStore::OpenReadOnly(fresh.store_path);
+  const EvaluationRecord& f = fresh_store->evaluations()[0];
+  EXPECT_EQ(e.replicates[0].value, f.replicates[0].value);
+  EXPECT_EQ(e.replicates[2].value, f.replicates[2].value);
+  EXPECT_NE(f.replicates[1].value, -1234.5);
+}
+
 TEST(StudyRunner, ADirectoryWithAnotherStudyIsRefusedWithoutResumeOrForce) {
   const std::string dir = TempDir("refuse");
   RunText(kSphereOptimize, dir);

@@ -403,6 +403,47 @@ TEST(ResultStore, FindsByKey) {
   EXPECT_EQ(resumed->Find(key)->index, 13);
 }
 
+// A replicate that finished before the rest of its evaluation is durable on its own: a reopened
+// store (kill, resume) still has it, bit for bit, until its evaluation is stored whole, and
+// kForce forgets it.
+TEST(ResultStore, AFinishedReplicateIsKeptUntilItsEvaluationIsStored) {
+  TempDir dir;
+  const EvaluationRecord whole = MakeRecord(4, 6, 3);
+  const std::string key = whole.Key();
+  {
+    auto store = OpenStore(dir.path(), OpenMode::kCreate);
+    store->Append(MakeRecord(0));
+    store->AppendReplicate({key, 2, whole.replicates[2]});
+    EXPECT_NE(store->FindReplicate(key, 2), nullptr);
+    EXPECT_EQ(store->FindReplicate(key, 1), nullptr);
+    EXPECT_EQ(store->FindReplicate(MakeRecord(0).Key(), 2), nullptr);
+  }
+  {
+    // Read-only (a report of a running study) and resumed both see it.
+    EXPECT_NE(ResultStore::OpenReadOnly(dir.path())->FindReplicate(key, 2), nullptr);
+    auto store = OpenStore(dir.path(), OpenMode::kResume);
+    const ReplicateResult* kept = store->FindReplicate(key, 2);
+    ASSERT_NE(kept, nullptr);
+    EvaluationRecord a, b;
+    a.replicates = {*kept};
+    b.replicates = {whole.replicates[2]};
+    EXPECT_EQ(Difference(a, b), "");
+    EXPECT_EQ(store->evaluations().size(), 1u);  // results.h5 holds whole evaluations only
+    store->Append(whole);
+    EXPECT_EQ(store->FindReplicate(key, 2), nullptr);
+  }
+  {
+    auto store = OpenStore(dir.path(), OpenMode::kResume);
+    EXPECT_EQ(store->FindReplicate(key, 2), nullptr);  // its evaluation is stored
+    ASSERT_EQ(store->evaluations().size(), 2u);
+    store->AppendReplicate({MakeRecord(7).Key(), 0, MakeRecord(7).replicates[0]});
+  }
+  ASSERT_NE(OpenStore(dir.path(), OpenMode::kResume)->FindReplicate(MakeRecord(7).Key(), 0),
+            nullptr);
+  EXPECT_EQ(OpenStore(dir.path(), OpenMode::kForce)->FindReplicate(MakeRecord(7).Key(), 0),
+            nullptr);
+}
+
 TEST(ResultStore, OpenModesCreateResumeForce) {
   TempDir dir;
   {
