@@ -137,6 +137,26 @@ std::string Essentials(const fs::path& dir) {
   return out.str();
 }
 
+// `interlock run CONFIG --quiet --out OUT` in a child process; its pid (-1 if fork failed).
+pid_t StartStudy(const fs::path& config, const fs::path& out) {
+  const pid_t child = fork();
+  if (child == 0) {
+    const std::string out_s = out.string(), config_s = config.string();
+    execl(INTERLOCK_CLI, INTERLOCK_CLI, "run", config_s.c_str(), "--quiet", "--out",
+          out_s.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return child;
+}
+
+// SIGKILL and reap; false if the child had already exited on its own.
+bool KillStudy(pid_t child) {
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return WIFSIGNALED(status);
+}
+
 TEST(Cli, StudyKilledWithSigkillResumesToTheUninterruptedResult) {
   const fs::path dir = TempDir("resume");
   const fs::path config = WriteFile(dir / "sweep.json", kSlowSweep);
@@ -147,19 +167,10 @@ TEST(Cli, StudyKilledWithSigkillResumesToTheUninterruptedResult) {
 
   for (const double delay_s : {0.3, 0.8, 1.3}) {
     const fs::path out = dir / ("killed-" + std::to_string(static_cast<int>(delay_s * 100)));
-    const pid_t child = fork();
+    const pid_t child = StartStudy(config, out);
     ASSERT_GE(child, 0);
-    if (child == 0) {
-      const std::string out_s = out.string(), config_s = config.string();
-      execl(INTERLOCK_CLI, INTERLOCK_CLI, "run", config_s.c_str(), "--quiet", "--out",
-            out_s.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
     std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
-    kill(child, SIGKILL);
-    int status = 0;
-    waitpid(child, &status, 0);
-    ASSERT_TRUE(WIFSIGNALED(status)) << "the study finished before it could be killed";
+    ASSERT_TRUE(KillStudy(child)) << "the study finished before it could be killed";
     const Result resumed =
         RunCli("run " + config.string() + " --quiet --resume --out " + out.string());
     ASSERT_EQ(resumed.status, 0) << resumed.output;
@@ -182,14 +193,8 @@ TEST(Cli, AStudyKilledBetweenReplicatesRunsOnlyTheRestOnResume) {
   ASSERT_EQ(whole.status, 0) << whole.output;
 
   const fs::path out = dir / "killed";
-  const pid_t child = fork();
+  const pid_t child = StartStudy(config, out);
   ASSERT_GE(child, 0);
-  if (child == 0) {
-    const std::string out_s = out.string(), config_s = config.string();
-    execl(INTERLOCK_CLI, INTERLOCK_CLI, "run", config_s.c_str(), "--quiet", "--out",
-          out_s.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
   auto journaled_replicates = [&] {
     try {
       const JournalScan scan = ScanJournal((out / "results.journal").string());
@@ -204,10 +209,7 @@ TEST(Cli, AStudyKilledBetweenReplicatesRunsOnlyTheRestOnResume) {
   while (journaled_replicates() == 0 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  kill(child, SIGKILL);
-  int status = 0;
-  waitpid(child, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the study finished before it could be killed";
+  ASSERT_TRUE(KillStudy(child)) << "the study finished before it could be killed";
   ASSERT_GE(journaled_replicates(), 1);
   EXPECT_EQ(ResultStore::OpenReadOnly(out.string())->evaluations().size(), 0u);
 
