@@ -52,7 +52,7 @@ BondProperties BondPropertiesFor(const GeogridProduct& p, const Micromechanics& 
   // β̄ = 1 breaks a bond once σ̄c is reached at the disc's edge by bending alone — at a moment
   // σ̄c·Ī/R̄ = 0.35 N·m for TX190L, where stones press ribs between junctions — so a sheet under
   // a plate tore by bending while its largest tension stayed below 15 % of the rib strength
-  // (README, "Where the cyclic test stands"). So: bonds break in tension or shear only
+  // (docs/cyclic-test-log.md). So: bonds break in tension or shear only
   // (β̄ = 0), and the bending moment yields at the full plastic moment σ̄y·4R̄³/3 with
   // σ̄y = σ̄c (inferred: the thesis gives no yield stress; drawn polypropylene's yield is close
   // to its strength).

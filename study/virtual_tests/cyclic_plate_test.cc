@@ -356,7 +356,7 @@ CaseResult RunCase(const CyclicOptions& o, const cy::SpecimenSpec& spec, std::ui
   }
   // The loading's time step: the specimen is prepared (and cached) at time_step_safety, and
   // may be loaded at another fraction of the same critical step; the convergence check in the
-  // time step is in README, "Where the cyclic test stands".
+  // time step is in docs/cyclic-test-log.md.
   if (o.loading_time_step_safety > 0.0) {
     c.specimen.world.SetTimeStepSafety(o.loading_time_step_safety);
   }
@@ -370,7 +370,7 @@ CaseResult RunCase(const CyclicOptions& o, const cy::SpecimenSpec& spec, std::ui
   }
   c.test = cy::RunPlateTest(c.specimen, plate, on_cycle);
   if (o.log_progress) {
-    // Where the loading's time went, for speed work (README, "Where the cyclic test stands"):
+    // Where the loading's time went, for speed work (docs/cyclic-test-log.md):
     // the wall seconds of each pipeline stage in this case's loading.
     const StageTimes& st = c.test.stage_times;
     std::string stages;
