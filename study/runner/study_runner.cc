@@ -98,6 +98,7 @@ class Evaluator {
     std::vector<std::string> pending_key;   // their keys
     std::vector<std::size_t> pending_slot;  // their position in `points`
     std::vector<std::size_t> awaiting;      // their replicates still running
+    std::vector<double> earlier_wall;       // wall time of their replicates taken from the store
     std::vector<ReplicateTask> tasks;
     std::map<std::string, std::size_t> pending_by_key;  // a point repeated within the batch
     std::vector<std::pair<std::size_t, std::size_t>> repeats;  // (slot, pending index)
@@ -139,11 +140,13 @@ class Evaluator {
       }
       const nlohmann::json parameters = ParametersAt(spec_, points[p]);
       std::size_t running = 0;
+      double reused_wall = 0.0;
       for (std::size_t r = 0; r < record.replicates.size(); ++r) {
         // A replicate that finished in an earlier session of a study stopped before this
         // evaluation was complete is taken from the store, not run again.
         if (const ReplicateResult* done = store_.FindReplicate(key, r)) {
           record.replicates[r] = *done;
+          reused_wall += done->wall_seconds;
           ++replicates_reused_;
           continue;
         }
@@ -156,6 +159,7 @@ class Evaluator {
       pending_key.push_back(key);
       pending_slot.push_back(p);
       awaiting.push_back(running);
+      earlier_wall.push_back(reused_wall);
     }
     // Each record is stored as soon as its replicates are in and every record before it in
     // the batch is stored: finished work reaches the journal while the rest still runs, and the
@@ -168,7 +172,8 @@ class Evaluator {
       EvaluationRecord& record = pending[k];
       double wall = 0.0;
       for (const ReplicateResult& rep : record.replicates) wall += rep.wall_seconds;
-      test_seconds_ += runner_.workers() > 1 ? 0.0 : wall;
+      // This session's test time leaves out the replicates an earlier session ran.
+      test_seconds_ += runner_.workers() > 1 ? 0.0 : wall - earlier_wall[k];
       SummarizeReplicates(record);
       record.wall_seconds = wall;
       ++computed_;

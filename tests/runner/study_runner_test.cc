@@ -75,6 +75,7 @@ TEST(StudyRunner, AReplicateFinishedBeforeAStopIsNotRunAgainOnResume) {
   stored.seed = 2;
   stored.value = -1234.5;
   stored.metrics["value"] = -1234.5;
+  stored.wall_seconds = 1000.0;  // an earlier session's, not this one's test time
   {
     auto store = ResultStore::Open(dir, text, "three-replicates", Provenance{}, OpenMode::kCreate);
     store->AppendReplicate({probe.Key(), 1, stored});
@@ -82,6 +83,8 @@ TEST(StudyRunner, AReplicateFinishedBeforeAStopIsNotRunAgainOnResume) {
   const StudyOutcome resumed = RunText(text, dir, OpenMode::kResume);
   EXPECT_EQ(resumed.replicates_reused, 1);
   EXPECT_EQ(resumed.computed, 1);
+  EXPECT_GE(resumed.framework_seconds, 0.0);
+  EXPECT_LT(resumed.wall_seconds, 1000.0);
   const auto store = ResultStore::OpenReadOnly(resumed.store_path);
   ASSERT_EQ(store->evaluations().size(), 1u);
   const EvaluationRecord& e = store->evaluations()[0];
