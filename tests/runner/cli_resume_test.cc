@@ -1,5 +1,6 @@
-// The `interlock` executable as a user runs it: exit statuses and messages for bad input, and a
-// study killed with SIGKILL mid-run then resumed gives exactly the uninterrupted results.
+// The `interlock` executable as a user runs it: exit statuses and messages for bad input, a
+// study killed with SIGKILL mid-run then resumed gives exactly the uninterrupted results, and
+// the benchmark's state digest.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -279,6 +280,32 @@ TEST(Cli, AStudyWhoseEveryEvaluationFailedIsExitOneWithTheReason) {
   EXPECT_NE(r.output.find("doomed: 1 of 1 evaluations failed; evaluation 0: "), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("the pour failed at t = "), std::string::npos) << r.output;
+}
+
+// `interlock bench pour` ends its stage table with a digest of the final state, so that a speed
+// change can show it stepped the same bits: the same run twice gives the same digest, one step
+// more another.
+TEST(Cli, BenchPourDigestsTheFinalStateExactly) {
+  const fs::path dir = TempDir("bench-digest");
+  std::ostringstream bed;
+  bed.precision(17);
+  for (int k = 0; k < 50; ++k) {  // two loose layers of 5 mm spheres above the floor
+    bed << 0.01 + 0.012 * (k % 5) + 0.001 * (k % 3) << ' ' << 0.01 + 0.012 * ((k / 5) % 5) << ' '
+        << 0.006 + 0.011 * (k / 25) << '\n';
+  }
+  const fs::path file = WriteFile(dir / "bed.xyz", bed.str());
+  auto digest = [&](int steps) {
+    const Result r =
+        RunCli("bench pour --initial " + file.string() + " --steps " + std::to_string(steps));
+    EXPECT_EQ(r.status, 0) << r.output;
+    const std::size_t at = r.output.find("state digest ");
+    EXPECT_NE(at, std::string::npos) << r.output;
+    return at == std::string::npos ? std::string() : r.output.substr(at + 13, 16);
+  };
+  const std::string first = digest(400);
+  EXPECT_EQ(first.size(), 16u);
+  EXPECT_EQ(digest(400), first);
+  EXPECT_NE(digest(401), first);
 }
 
 }  // namespace
