@@ -52,7 +52,8 @@ struct BenchResult {
 std::uint64_t StateDigest(const Bodies& b) {
   std::vector<std::size_t> slots(b.size());
   for (std::size_t i = 0; i < slots.size(); ++i) slots[i] = i;
-  std::sort(slots.begin(), slots.end(), [&](std::size_t l, std::size_t r) { return b.id[l] < b.id[r]; });
+  std::sort(slots.begin(), slots.end(),
+            [&](std::size_t l, std::size_t r) { return b.id[l] < b.id[r]; });
   std::uint64_t hash = 1469598103934665603ull;
   auto mix = [&](const void* data, std::size_t bytes) {
     const auto* p = static_cast<const unsigned char*>(data);
