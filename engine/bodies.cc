@@ -16,7 +16,22 @@ void PermuteArray(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
   PermuteArray(a, order, tmp);
 }
 
+template <typename T>
+std::uint64_t Fnv1a(const std::vector<T>& v, std::uint64_t h) {
+  const auto* p = reinterpret_cast<const unsigned char*>(v.data());
+  for (std::size_t k = 0; k < v.size() * sizeof(T); ++k) h = (h ^ p[k]) * 1099511628211ull;
+  return h;
+}
+
 }  // namespace
+
+std::uint64_t Bodies::Digest() const {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a offset basis
+  h = Fnv1a(id, h);
+  h = Fnv1a(position, h);
+  h = Fnv1a(velocity, h);
+  return Fnv1a(angular_velocity, h);
+}
 
 void Bodies::Permute(const std::vector<std::uint32_t>& order) {
   std::vector<Vec3> vtmp;

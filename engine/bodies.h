@@ -45,6 +45,11 @@ struct Bodies {
 
   std::size_t size() const { return position.size(); }
 
+  // FNV-1a over ids, positions, velocities and angular velocities in slot order: a fingerprint
+  // of the dynamic state, equal for two runs exactly when they stepped the same bits (the
+  // determinism tests, and `interlock bench pour`, so that a speed change can show it kept
+  // every result).
+  std::uint64_t Digest() const;
   // Reorders every array so that new slot k holds old slot order[k].
   void Permute(const std::vector<std::uint32_t>& order);
   void Reserve(std::size_t n);

@@ -7,7 +7,6 @@
 // settings in the same process, and prints the cost ratio per particle-step.
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <chrono>
 #include <numbers>
 #include <random>
@@ -46,26 +45,6 @@ struct BenchResult {
   double particle_steps_per_second = 0.0;
   double coordination = 0.0;
 };
-
-// FNV-1a over every body's id, position and velocity in id order: two builds that print the
-// same digest stepped the same bits, which is how a speed change proves it changed no result.
-std::uint64_t StateDigest(const Bodies& b) {
-  std::vector<std::size_t> slots(b.size());
-  for (std::size_t i = 0; i < slots.size(); ++i) slots[i] = i;
-  std::sort(slots.begin(), slots.end(),
-            [&](std::size_t l, std::size_t r) { return b.id[l] < b.id[r]; });
-  std::uint64_t hash = 1469598103934665603ull;
-  auto mix = [&](const void* data, std::size_t bytes) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t k = 0; k < bytes; ++k) hash = (hash ^ p[k]) * 1099511628211ull;
-  };
-  for (const std::size_t i : slots) {
-    mix(&b.id[i], sizeof(b.id[i]));
-    mix(&b.position[i], sizeof(Vec3));
-    mix(&b.velocity[i], sizeof(Vec3));
-  }
-  return hash;
-}
 
 long PeakRssKiB() {
   std::ifstream status("/proc/self/status");
@@ -117,7 +96,7 @@ BenchResult RunWorld(const std::string& label, World world, std::int64_t steps,
              first_build_seconds, prepare_seconds, world.neighbor_search().total_cells());
   fmt::print("  loop time {:.3f} s, {:.2f} contacts per sphere\n", seconds,
              static_cast<double>(world.ContactCount()) / static_cast<double>(n));
-  fmt::print("  state digest {:016x} (ids, positions, velocities)\n", StateDigest(world.bodies()));
+  fmt::print("  state digest {:016x} (Bodies::Digest)\n", world.bodies().Digest());
   return {static_cast<double>(n) * steps / seconds, world.CoordinationNumber()};
 }
 

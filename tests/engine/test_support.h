@@ -83,32 +83,8 @@ inline std::string Describe(const std::vector<IdPair>& pairs, std::size_t max = 
   return s.str();
 }
 
-// FNV-1a over raw bytes.
-inline std::uint64_t Fnv1a(const void* data, std::size_t bytes,
-                           std::uint64_t h = 1469598103934665603ull) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t k = 0; k < bytes; ++k) {
-    h ^= p[k];
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-template <typename T>
-std::uint64_t HashVector(const std::vector<T>& v, std::uint64_t h) {
-  return Fnv1a(v.data(), v.size() * sizeof(T), h);
-}
-
-// Fingerprint of the dynamic state: ids (slot order), positions, velocities, spins.
-inline std::uint64_t HashState(const World& world) {
-  const Bodies& b = world.bodies();
-  std::uint64_t h = 1469598103934665603ull;
-  h = HashVector(b.id, h);
-  h = HashVector(b.position, h);
-  h = HashVector(b.velocity, h);
-  h = HashVector(b.angular_velocity, h);
-  return h;
-}
+// Fingerprint of the dynamic state (Bodies::Digest: ids, positions, velocities, spins).
+inline std::uint64_t HashState(const World& world) { return world.bodies().Digest(); }
 
 // Mean centre height and coordination: coarse physical observables of a bed.
 inline double MeanHeight(const World& world) {
