@@ -10,6 +10,7 @@ add_library(interlock_engine
   world_lists.cc
   world_observers.cc
   world_step.cc
+  world_contacts.cc
   world_bonds.cc
   world_clumps.cc
   clump_shape.cc

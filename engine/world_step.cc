@@ -1,5 +1,5 @@
 // The step pipeline of World (see world.h): predict → neighbour → contacts → bonds → walls →
-// integrate (the bond stage is in world_bonds.cc, beside the rest of the bonds).
+// integrate (the contact stage is in world_contacts.cc, the bond stage in world_bonds.cc).
 //
 // Parallel scheme: each OpenMP thread owns one contiguous range of body slots
 // (ThreadBodyRange, fixed between rebuilds) in every stage: it integrates those bodies, and
@@ -34,8 +34,16 @@ inline double PredictBody(Bodies& b, const Vec3* position_at_build, std::size_t 
                           const Vec3& tq, double dt, double travel_ratio_sq,
                           std::uint32_t& runaway) {
   const double half_dt = 0.5 * dt;
-  const Vec3 v = b.velocity[i] + (half_dt * b.inv_mass[i]) * f;
-  b.velocity[i] = v;
+  // Component by component: built as one Vec3 temporary, the new velocity went through the
+  // stack as two halves read back as one (a stalled store-to-load forward, a third of the
+  // integrate stage's time). Same arithmetic, same bits.
+  Vec3& vel = b.velocity[i];
+  const double kick = half_dt * b.inv_mass[i];
+  const double vx = vel.x + kick * f.x, vy = vel.y + kick * f.y, vz = vel.z + kick * f.z;
+  vel.x = vx;
+  vel.y = vy;
+  vel.z = vz;
+  const Vec3 v{vx, vy, vz};
   b.angular_velocity[i] += (half_dt * b.inv_inertia[i]) * tq;
   b.force[i] = Vec3{};
   b.torque[i] = Vec3{};
@@ -161,151 +169,6 @@ void World::FinishPredict(double max_displacement_sq, std::uint32_t runaway, Run
                      " m): the run is unstable. Reduce the time step (now " + FormatNumber(dt) +
                      " s, critical " + FormatNumber(critical_dt_) +
                      " s), soften the contacts or add damping.";
-  }
-}
-
-template <bool kTrackEnergy, bool kRolling>
-void World::ContactStage(RunStatus& status) {
-  StageClock clock(times_, Stage::kContacts);
-  Bodies& b = state_.bodies;
-  PairList& p = state_.pairs;
-  const auto shifts = ImageShifts(state_.domain);
-  const double dt = dt_;
-  const double overlap_ratio = model_.options.max_overlap_ratio;
-  const int threads = threads_;
-  std::uint32_t bad_pair = kNoBody;
-
-#pragma omp parallel num_threads(threads) reduction(min : bad_pair)
-  {
-    const int t = omp_get_thread_num();
-    Vec3* __restrict force = t == 0 ? b.force.data() : force_buffers_[t - 1].data();
-    Vec3* __restrict torque = t == 0 ? b.torque.data() : torque_buffers_[t - 1].data();
-    // Thread 0's arrays (the body arrays) were zeroed by the predict stage; buffers by the
-    // integrate stage of the previous step.
-    // Each thread takes its range of first bodies (ThreadBodyRange), the integrate stage's.
-    // (Splitting the contacts by pair count alone, with a boundary of their own, was slower on
-    // the cyclic plate test.)
-    const auto [body_begin, body_end] = ThreadBodyRange(t);
-    const std::uint32_t* start = p.start.data();
-
-    // Raw pointers: the compiler must not assume the force writes alias the inputs.
-    const Vec3* __restrict x = b.position.data();
-    const Vec3* __restrict v = b.velocity.data();
-    const Vec3* __restrict w = b.angular_velocity.data();
-    const double* __restrict radius = b.radius.data();
-    const double* __restrict inv_mass = b.inv_mass.data();
-    const std::uint32_t* __restrict coefficients = p.coefficients.data();
-    const std::uint32_t* __restrict second = p.second.data();
-    const std::uint8_t* __restrict image = p.image.data();
-    std::uint8_t* __restrict touching = p.touching.data();
-    Vec3* __restrict shear = p.shear.data();
-    Vec3* __restrict rolling = p.rolling.data();
-    const LinearCoefficients* __restrict table = pair_table_.data();
-    ContactDissipation dissipation;
-
-    // Pairs are taken in blocks of one body's pairs: a branch-free pass finds the touching
-    // ones (a touching/not-touching branch would mispredict about half the time), then the
-    // contact law runs on those alone, with body i's data and force kept in registers. (A
-    // vectorized gather/compute/scatter variant of the law measured 20% slower here.)
-    constexpr std::uint32_t kBlock = 64;
-    std::uint32_t hit_pair[kBlock];
-    Vec3 hit_d[kBlock];
-    double hit_dist_sq[kBlock];
-    for (std::size_t i = body_begin; i < body_end; ++i) {
-      if (start[i] == start[i + 1]) continue;  // no partner in reach (most of a dilute flow)
-      const Vec3 xi = x[i];
-      const double ri = radius[i];
-      const Vec3 vi = v[i];
-      const Vec3 wi = w[i];
-      const double inv_mass_i = inv_mass[i];
-      Vec3 force_i, torque_i;
-      for (std::uint32_t block = start[i]; block < start[i + 1]; block += kBlock) {
-        const std::uint32_t block_end = std::min(block + kBlock, start[i + 1]);
-        std::uint32_t hits = 0;
-        for (std::uint32_t k = block; k < block_end; ++k) {
-          const std::uint32_t j = second[k];
-          const Vec3 d = x[j] - xi + shifts[image[k]];
-          const double dist_sq = SquaredNorm(d);
-          const double reach = ri + radius[j];
-          const bool in_contact = dist_sq < reach * reach;
-          hit_pair[hits] = k;
-          hit_d[hits] = d;
-          hit_dist_sq[hits] = dist_sq;
-          hits += in_contact;
-          if (touching[k] > static_cast<std::uint8_t>(in_contact)) {  // contact just ended
-            // The shear spring is released with the contact: its energy leaves the system
-            // (booked with friction, where PFC books the shear work).
-            if constexpr (kTrackEnergy) {
-              dissipation.slip += 0.5 * SquaredNorm(shear[k]) / table[coefficients[k]].ks;
-            }
-            touching[k] = 0;
-            shear[k] = Vec3{};
-            if constexpr (kRolling) {  // so is the rolling spring's
-              if constexpr (kTrackEnergy) {
-                const double kr =
-                    RollingStiffness(table[coefficients[k]], ri * radius[j] / (ri + radius[j]));
-                if (kr > 0.0) dissipation.slip += 0.5 * SquaredNorm(rolling[k]) / kr;
-              }
-              rolling[k] = Vec3{};
-            }
-          }
-        }
-        for (std::uint32_t h = 0; h < hits; ++h) {
-          const std::uint32_t k = hit_pair[h];
-          const std::uint32_t j = second[k];
-          const double inv_mass_sum = inv_mass_i + inv_mass[j];
-          if (inv_mass_sum == 0.0) continue;  // two kinematic bodies exchange no force
-          const double rj = radius[j];
-          const double dist = std::sqrt(hit_dist_sq[h]);
-          const Vec3 normal = (1.0 / dist) * hit_d[h];
-          const double overlap = ri + rj - dist;
-          if (overlap > overlap_ratio * std::min(ri, rj)) bad_pair = std::min(bad_pair, k);
-          // Contact point at the middle of the overlap (PFC): lever arms lever·n from i and
-          // -lever·n from j. Relative velocity of j's contact point with respect to i's:
-          // v_j - v_i + w_j × arm_j - w_i × arm_i = v_j - v_i - (lever_i·w_i + lever_j·w_j) × n.
-          const double lever_i = ri - 0.5 * overlap;
-          const double lever_j = rj - 0.5 * overlap;
-          const Vec3 relative_velocity = v[j] - vi - Cross(lever_i * wi + lever_j * w[j], normal);
-          const LinearCoefficients& c = table[coefficients[k]];
-          const Vec3 f = LinearContactForce<kTrackEnergy>(c, normal, overlap, relative_velocity,
-                                                          inv_mass_sum, dt, shear[k],
-                                                          &dissipation);
-          touching[k] = 1;
-          // Torques: arm_i × f = lever_i·(n × f); arm_j × (-f) = lever_j·(n × f).
-          const Vec3 nf = Cross(normal, f);
-          force_i += f;
-          torque_i += lever_i * nf;
-          force[j] -= f;
-          torque[j] += lever_j * nf;
-          if constexpr (kRolling) {
-            if (c.rolling_friction > 0.0) {
-              const Vec3 m = RollingResistanceMoment<kTrackEnergy>(
-                  c, normal, c.kn * overlap, w[j] - wi, ri * rj / (ri + rj), dt, rolling[k],
-                  &dissipation);
-              torque_i += m;
-              torque[j] -= m;
-            }
-          }
-        }
-      }
-      force[i] += force_i;
-      torque[i] += torque_i;
-    }
-    if constexpr (kTrackEnergy) {
-      thread_energy_[t].dashpot_dissipated += dissipation.dashpot;
-      thread_energy_[t].friction_dissipated += dissipation.slip;
-    }
-  }
-  if (bad_pair != kNoBody && status.ok()) {
-    const std::uint32_t i = p.first[bad_pair], j = p.second[bad_pair];
-    const double dist = Norm(b.position[j] - b.position[i] + shifts[p.image[bad_pair]]);
-    status.anomaly = Anomaly::kExcessiveOverlap;
-    status.body = b.id[i];
-    status.message = "bodies " + std::to_string(b.id[i]) + " and " + std::to_string(b.id[j]) +
-                     " overlap by " + FormatNumber(b.radius[i] + b.radius[j] - dist) +
-                     " m, beyond " + FormatNumber(overlap_ratio) +
-                     " of the smaller radius: the contacts are too soft for the load or the "
-                     "bodies were placed overlapping. Stiffen the contacts or place them apart.";
   }
 }
 
