@@ -3,16 +3,20 @@
 // damped, and the power returned is alpha·Σ(|F_a|·|v_a| + |M_a|·|w_a|).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "engine/local_damping.h"
 
 namespace interlock {
 namespace {
 
-TEST(LocalDamping, SignIsMinusOneZeroOrOne) {
-  EXPECT_EQ(BranchFreeSign(2.5), 1.0);
-  EXPECT_EQ(BranchFreeSign(-1e-300), -1.0);
-  EXPECT_EQ(BranchFreeSign(0.0), 0.0);
-  EXPECT_EQ(BranchFreeSign(-0.0), 0.0);
+TEST(LocalDamping, TimesSignIsTheMagnitudeTimesMinusOneZeroOrOne) {
+  EXPECT_EQ(TimesSign(3.0, 2.5), 3.0);
+  EXPECT_EQ(TimesSign(3.0, -1e-300), -3.0);
+  EXPECT_EQ(TimesSign(3.0, 0.0), 0.0);
+  EXPECT_EQ(TimesSign(3.0, -0.0), 0.0);
+  EXPECT_FALSE(std::signbit(TimesSign(3.0, -0.0)));  // +0, as 3·(0 - 0) gives
+  EXPECT_EQ(TimesSign(0.0, -4.0), 0.0);
 }
 
 TEST(LocalDamping, OpposesTheMotionByAlphaOfTheForce) {
