@@ -12,6 +12,7 @@ add_library(interlock_engine
   world_step.cc
   world_contacts.cc
   world_bonds.cc
+  world_bond_stage.cc
   world_clumps.cc
   clump_shape.cc
 )

@@ -1,5 +1,5 @@
-// World: installing parallel bonds, keeping their slots across rebuilds, reading them, and the
-// bond stage of the step pipeline (world_step.cc calls it; the model is described in
+// World: installing parallel bonds, keeping their slots across rebuilds and reading them (the
+// bond stage of the step pipeline is in world_bond_stage.cc; the model is described in
 // engine/parallel_bond.h).
 #include <omp.h>
 
@@ -257,103 +257,5 @@ double World::BondStrainEnergy() const {
   return e;
 }
 
-// The bond stage of the step pipeline (world_step.cc), instantiated for both ledgers.
-template <bool kTrackEnergy>
-void World::BondStage() {
-  // Parallel bonds (engine/parallel_bond.h). Same parallel scheme as the contact stage: each
-  // thread takes a contiguous range of bonds and writes into its own force buffer.
-  StageClock clock(times_, Stage::kBonds);
-  Bodies& b = state_.bodies;
-  BondList& bl = state_.bonds;
-  const auto shifts = ImageShifts(state_.domain);
-  const double dt = dt_;
-  const double break_time = state_.time + dt_;
-  const int threads = threads_;
-  const BondCoefficients* table = bond_table_.data();
-  double released = 0.0, plastic = 0.0;
-#pragma omp parallel num_threads(threads) reduction(+ : released, plastic)
-  {
-    const int t = omp_get_thread_num();
-    Vec3* force = t == 0 ? b.force.data() : force_buffers_[t - 1].data();
-    Vec3* torque = t == 0 ? b.torque.data() : torque_buffers_[t - 1].data();
-    const std::uint32_t* order = bond_order_.data();
-    for (std::size_t q = bond_thread_start_[t]; q < bond_thread_start_[t + 1]; ++q) {
-      const std::uint32_t k = order[q];
-      if (bl.broken[k]) continue;
-      const std::uint32_t i = bl.slot_a[k], j = bl.slot_b[k];
-      const BondCoefficients& c = table[bl.type[k]];
-      const BondSection sec = BondSection::OfRadius(bl.radius[k]);
-      const Vec3 d = b.position[j] - b.position[i] + shifts[bl.image[k]];
-      const double dist = Norm(d);
-      const Vec3 n = (1.0 / dist) * d;
-      bl.normal[k] = n;
-      // Contact point in the middle of the gap (PFC): lever arms along ±n.
-      const double gap = dist - b.radius[i] - b.radius[j];
-      const double lever_i = b.radius[i] + 0.5 * gap;
-      const double lever_j = b.radius[j] + 0.5 * gap;
-      const Vec3 wi = b.angular_velocity[i], wj = b.angular_velocity[j];
-      // Velocity of j's side of the contact point relative to i's (as in the contact stage).
-      const Vec3 v_rel = b.velocity[j] - b.velocity[i] - Cross(lever_i * wi + lever_j * wj, n);
-      const double dn = Dot(v_rel, n) * dt;        // Δδn, opening positive
-      const Vec3 ds = dt * (v_rel - Dot(v_rel, n) * n);  // Δδs
-      const Vec3 dtheta = dt * (wj - wi);
-      const double dtheta_t = Dot(dtheta, n);     // Δθt, twist
-      const Vec3 dtheta_b = dtheta - dtheta_t * n;  // Δθb, bending
-      // Shear force and bending moment are vectors in the bond plane: carry them into the
-      // current plane (first-order rotation, as for the contact's shear spring), then add the
-      // increments of P&C 2004 eqs. 6-9. Signs: the quantities act on body a and drag it along
-      // the motion of b relative to a.
-      double fn = bl.normal_force[k] + c.normal_stiffness * sec.area * dn;
-      Vec3 fs = bl.shear_force[k] - Dot(bl.shear_force[k], n) * n;
-      fs += (c.shear_stiffness * sec.area) * ds;
-      double mt = bl.twist_moment[k] + c.shear_stiffness * sec.polar * dtheta_t;
-      Vec3 mb = bl.bending_moment[k] - Dot(bl.bending_moment[k], n) * n;
-      const double bending_stiffness = c.normal_stiffness * sec.inertia;  // k̄n·Ī
-      mb += bending_stiffness * dtheta_b;
-      if (std::isfinite(c.bending_yield_stress)) {
-        // Plastic hinge: return the moment to the yield surface |M̄b| = M̄p, as Coulomb slip
-        // returns the shear force; the plastic rotation is (|M̄b trial| − M̄p)/(k̄n·Ī).
-        const double limit = PlasticBendingMoment(c.bending_yield_stress, sec.radius);
-        const double trial = Norm(mb);
-        if (trial > limit) {
-          if constexpr (kTrackEnergy) plastic += limit * (trial - limit) / bending_stiffness;
-          mb *= limit / trial;
-        }
-      }
-      if (BondBreaks(c, sec, fn, SquaredNorm(fs), mt, SquaredNorm(mb))) {
-        if constexpr (kTrackEnergy) {
-          released += BondEnergy(c.normal_stiffness, c.shear_stiffness, sec, fn, fs, mt, mb);
-        }
-        bl.broken[k] = 1;
-        bl.broken_at_time[k] = break_time;
-        fn = 0.0;
-        fs = Vec3{};
-        mt = 0.0;
-        mb = Vec3{};
-      }
-      bl.normal_force[k] = fn;
-      bl.shear_force[k] = fs;
-      bl.twist_moment[k] = mt;
-      bl.bending_moment[k] = mb;
-      const Vec3 f = fn * n + fs;        // on a (b gets -f)
-      const Vec3 m = mt * n + mb;        // on a (b gets -m)
-      const Vec3 nf = Cross(n, f);
-      force[i] += f;
-      force[j] -= f;
-      // Torques about the centres: arm_i × f + m and arm_j × (-f) - m, with arm_i = lever_i·n
-      // and arm_j = -lever_j·n.
-      torque[i] += lever_i * nf + m;
-      torque[j] += lever_j * nf - m;
-    }
-  }
-  if constexpr (kTrackEnergy) {
-    state_.energy.bond_break_released += released;
-    state_.energy.bond_plastic_dissipated += plastic;
-  }
-  // A bond breaking is physics, not an anomaly: read it with BrokenBondCount().
-}
-
-template void World::BondStage<false>();
-template void World::BondStage<true>();
 
 }  // namespace interlock
