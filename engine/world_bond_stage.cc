@@ -67,7 +67,7 @@ void World::BondStage() {
     };
 
     // The law for group[h], one bond (the source of the lane version's steps).
-    const auto scalar_law = [&](std::uint32_t h) {
+    const auto scalar_law = [&](std::uint32_t h) __attribute__((always_inline)) {
       const std::uint32_t k = group[h];
       const std::uint32_t i = bl.slot_a[k], j = bl.slot_b[k];
       const BondCoefficients& c = table[bl.type[k]];
@@ -125,7 +125,7 @@ void World::BondStage() {
     };
 
     // The same steps for group[h] and group[h + 1], lane-wise, with the same bits.
-    const auto lane_law = [&](std::uint32_t h) {
+    const auto lane_law = [&](std::uint32_t h) __attribute__((always_inline)) {
       const std::uint32_t k0 = group[h], k1 = group[h + 1];
       const std::uint32_t i0 = bl.slot_a[k0], j0 = bl.slot_b[k0];
       const std::uint32_t i1 = bl.slot_a[k1], j1 = bl.slot_b[k1];
