@@ -236,11 +236,11 @@ class World {
   template <bool kTrackEnergy>
   void StepImpl(RunStatus& status, bool run_on);
   // kRolling: some contact kind has rolling resistance (rolling_enabled_); without it the
-  // stages compile to the plain linear model's loop.
+  // stages compile to the plain linear model's loop (SIMD lanes, world_contacts.cc).
   template <bool kTrackEnergy, bool kRolling>
   void ContactStage(RunStatus& status);
   template <bool kTrackEnergy>
-  void BondStage();
+  void BondStage();  // world_bond_stage.cc
   template <bool kTrackEnergy, bool kRolling>
   void WallStage();
   template <bool kTrackEnergy>
