@@ -9,12 +9,12 @@
 
 namespace interlock {
 
-// magnitude·sign(v) for magnitude >= 0 (sign(0) = 0), without a branch: a velocity's sign is a
-// coin toss from one body to the next, and the branches of `v > 0 ? 1 : (v < 0 ? -1 : 0)`
-// mispredicted often enough to make damping half of the integrate stage (perf, the cyclic plate
-// test). Copying the sign is exact (magnitude·±1 is ±magnitude), so the values are those of
-// the product; a mask, not a bool-to-double conversion, makes the zero (the conversions were
-// a quarter of the damped integrate stage).
+// magnitude·sign(v) for magnitude >= 0 (sign(0) = 0). A velocity's sign is a coin toss from
+// one body to the next: the branches of `v > 0 ? 1 : (v < 0 ? -1 : 0)` mispredicted often
+// enough to make damping half of the integrate stage (perf, the cyclic plate test), and the
+// bool-to-double conversions that replaced them were a quarter of it. Copying the sign takes
+// no branch and is exact (magnitude·±1 is ±magnitude); only v == 0, which is rare and so well
+// predicted, is a branch (masking the bits instead measured slower).
 inline double TimesSign(double magnitude, double v) {
   return v != 0.0 ? std::copysign(magnitude, v) : 0.0;
 }

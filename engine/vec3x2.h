@@ -51,6 +51,11 @@ struct Vec3x2 {
     return {interlock::Broadcast(a.x), interlock::Broadcast(a.y), interlock::Broadcast(a.z)};
   }
   Vec3 Lane(int lane) const { return {x[lane], y[lane], z[lane]}; }
+  void SetLane(int lane, const Vec3& a) {
+    x[lane] = a.x;
+    y[lane] = a.y;
+    z[lane] = a.z;
+  }
 };
 
 inline Vec3x2 operator+(const Vec3x2& a, const Vec3x2& b) {

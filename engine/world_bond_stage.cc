@@ -194,10 +194,10 @@ void World::BondStage() {
         Vec3 fs_lane = fs.Lane(lane), mb_lane = mb.Lane(lane);
         if (BondBreaks(c, sec, fn_lane, fs_sq[lane], mt_lane, mb_sq[lane])) {
           break_bond(k, c, sec, fn_lane, fs_lane, mt_lane, mb_lane);
-          fn[lane] = 0.0;
-          mt[lane] = 0.0;
-          fs = Select(lane == 0 ? Mask2{-1, 0} : Mask2{0, -1}, Vec3x2::Broadcast(Vec3{}), fs);
-          mb = Select(lane == 0 ? Mask2{-1, 0} : Mask2{0, -1}, Vec3x2::Broadcast(Vec3{}), mb);
+          fn[lane] = fn_lane;  // all zero now
+          mt[lane] = mt_lane;
+          fs.SetLane(lane, fs_lane);
+          mb.SetLane(lane, mb_lane);
         }
         bl.normal_force[k] = fn_lane;
         bl.shear_force[k] = fs_lane;

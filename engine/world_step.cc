@@ -1,5 +1,5 @@
 // The step pipeline of World (see world.h): predict → neighbour → contacts → bonds → walls →
-// integrate (the contact stage is in world_contacts.cc, the bond stage in world_bonds.cc).
+// integrate (the contact stage is in world_contacts.cc, the bond stage in world_bond_stage.cc).
 //
 // Parallel scheme: each OpenMP thread owns one contiguous range of body slots
 // (ThreadBodyRange, fixed between rebuilds) in every stage: it integrates those bodies, and
