@@ -165,4 +165,40 @@ DesignPoints LatinHypercube(const DesignSpace& space, const LatinHypercubeOption
   return points;
 }
 
+DesignPoints MaximinSubset(const DesignSpace& space, const DesignPoints& candidates, int count) {
+  if (count < 0) throw std::invalid_argument("MaximinSubset: count must be >= 0");
+  const std::size_t n = candidates.size();
+  if (n <= static_cast<std::size_t>(count)) return candidates;
+  std::vector<std::vector<double>> unit;
+  unit.reserve(n);
+  for (const std::vector<double>& x : candidates) unit.push_back(space.ToUnit(x));
+  auto squared_distance = [](const std::vector<double>& a, const std::vector<double>& b) {
+    double d = 0.0;
+    for (std::size_t j = 0; j < a.size(); ++j) d += (a[j] - b[j]) * (a[j] - b[j]);
+    return d;
+  };
+  // nearest[i]: squared distance from candidate i to the nearest chosen one (the centre at first).
+  std::vector<double> nearest(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    nearest[i] = squared_distance(unit[i], std::vector<double>(unit[i].size(), 0.5));
+  }
+  std::vector<bool> taken(n, false);
+  DesignPoints chosen;
+  for (int k = 0; k < count; ++k) {
+    std::size_t pick = n;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (taken[i]) continue;
+      const bool better = pick == n || (k == 0 ? nearest[i] < nearest[pick] : nearest[i] > nearest[pick]);
+      if (better) pick = i;
+    }
+    taken[pick] = true;
+    chosen.push_back(candidates[pick]);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = squared_distance(unit[i], unit[pick]);
+      nearest[i] = k == 0 ? d : std::min(nearest[i], d);
+    }
+  }
+  return chosen;
+}
+
 }  // namespace interlock::optimizers

@@ -58,4 +58,13 @@ struct LatinHypercubeOptions {
 // n/levels times.
 DesignPoints LatinHypercube(const DesignSpace& space, const LatinHypercubeOptions& options);
 
+// A space-filling subset of `candidates`: `count` of them chosen greedily by the maximin rule in
+// the unit cube (DesignSpace::ToUnit) — first the candidate nearest the cube's centre, then
+// each time the candidate whose distance to the nearest one already chosen is largest (ties:
+// the earlier candidate) — in the order chosen (Johnson, Moore & Ylvisaker 1990 define the
+// maximin criterion; this is its usual greedy construction). For a design restricted to a
+// feasible region: draw a Latin hypercube larger than needed, keep its feasible points, and
+// thin them with this. Fewer candidates than `count`: all of them, in that order.
+DesignPoints MaximinSubset(const DesignSpace& space, const DesignPoints& candidates, int count);
+
 }  // namespace interlock::optimizers

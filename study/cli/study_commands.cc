@@ -146,6 +146,32 @@ void Run(const RunArgs& a, MpiSession* mpi) {
   }
 }
 
+// The points the study will run whatever its search does, with the test's "estimated_*"
+// figures: the sizes of the runs before any of them starts.
+void PrintPlannedPoints(const StudySpec& spec) {
+  const std::vector<PlannedPoint> planned = PlannedPoints(spec);
+  if (planned.empty() || planned.front().estimates.empty()) return;
+  std::vector<std::string> columns;
+  for (const auto& [name, value] : planned.front().estimates) {
+    if (name.rfind("estimated_", 0) == 0) columns.push_back(name);
+  }
+  fmt::print("planned points (before the search adapts) and the test's estimates:\n");
+  std::string header = "  phase";
+  for (const VariableSpec& v : spec.design.variables) header += "  " + v.name;
+  for (const std::string& c : columns) header += "  " + c;
+  fmt::print("{}\n", header);
+  for (const PlannedPoint& p : planned) {
+    std::string line = "  " + p.phase;
+    for (double x : p.point) line += fmt::format("  {:.4g}", x);
+    for (const std::string& c : columns) {
+      const auto it = p.estimates.find(c);
+      line += it == p.estimates.end() ? "  -" : fmt::format("  {:.4g}", it->second);
+    }
+    if (!p.skipped_because.empty()) line += "  skipped: " + p.skipped_because;
+    fmt::print("{}\n", line);
+  }
+}
+
 void Check(const std::string& path) {
   SuiteSpec suite;
   if (LoadSuiteOrExit(path, suite)) {
@@ -163,6 +189,7 @@ void Check(const std::string& path) {
   }
   fmt::print("{}: valid {} study '{}' ({} design variables, test '{}')\n", path,
              ToString(spec.kind), spec.name, spec.design.variables.size(), spec.test.name);
+  PrintPlannedPoints(spec);
 }
 
 void Report(const std::string& path, const std::string& out) {

@@ -255,6 +255,7 @@ SearchSpec ParseSearch(const json& object, const DesignSpec& design,
   if (r.Has("initial_design")) {
     Reader d(r.Get("initial_design"), r.At("initial_design"), issues);
     search.initial_design.points = d.Int("points", 0);
+    search.initial_design.feasible_only = d.Bool("feasible_only", false);
   }
 
   const NloptAlgorithmInfo* info = FindNloptAlgorithm(search.algorithm);

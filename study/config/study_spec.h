@@ -58,6 +58,11 @@ struct ConstraintSpec {
 // A Latin hypercube evaluated before the search, whose best point starts it.
 struct InitialDesignSpec {
   int points = 0;  // 0: none
+  // true: the points are spread over the designs that meet the pre-run constraints (a Latin
+  // hypercube drawn 4, 8, ... up to 64 times larger, its feasible points thinned by the maximin
+  // rule, optimizers::MaximinSubset) instead of over the whole box, where a tight particle
+  // budget would skip most of them.
+  bool feasible_only = false;
 };
 
 // NLopt search options; zeros mean "not set" exactly as NLopt treats them.

@@ -481,6 +481,31 @@ class PrerunConstraints {
   std::vector<std::size_t> which_;
 };
 
+// The initial design: a Latin hypercube of `points`, or (feasible_only) the maximin subset of
+// the feasible points of a Latin hypercube 4, 8, 16, 32 or 64 times larger, the first that
+// holds enough of them (the largest's, however few, when none does). The same seed gives the
+// same design.
+opt::DesignPoints InitialDesign(const StudySpec& spec, const PrerunConstraints& prerun) {
+  const opt::DesignSpace space = ToDesignSpace(spec);
+  opt::LatinHypercubeOptions lhs;
+  lhs.points = spec.search.initial_design.points;
+  lhs.seed = spec.search.seed;
+  if (!spec.search.initial_design.feasible_only || prerun.empty()) {
+    return opt::LatinHypercube(space, lhs);
+  }
+  const int wanted = spec.search.initial_design.points;
+  opt::DesignPoints feasible;
+  for (int factor = 4; factor <= 64; factor *= 2) {
+    lhs.points = wanted * factor;
+    feasible.clear();
+    for (const std::vector<double>& x : opt::LatinHypercube(space, lhs)) {
+      if (prerun.Why(x).empty()) feasible.push_back(x);
+    }
+    if (feasible.size() >= static_cast<std::size_t>(wanted)) break;
+  }
+  return opt::MaximinSubset(space, feasible, wanted);
+}
+
 // Points spread over the design space (its corners and a Latin hypercube) to tell whether any
 // design meets the pre-run constraints.
 opt::DesignPoints FeasibilitySample(const StudySpec& spec) {
@@ -507,6 +532,32 @@ opt::DesignPoints FeasibilitySample(const StudySpec& spec) {
 }
 
 }  // namespace
+
+std::vector<PlannedPoint> PlannedPoints(const StudySpec& spec) {
+  std::vector<PlannedPoint> planned;
+  if (spec.kind != StudyKind::kOptimize && spec.kind != StudyKind::kCalibrate) return planned;
+  const std::unique_ptr<VirtualTest> test = MakeVirtualTest(spec.test.name);
+  if (!test) return planned;
+  const PrerunConstraints prerun(spec, *test);
+  // The constraints bind the search; the confirmation's references run wherever they lie.
+  auto add = [&](const std::string& phase, const std::vector<double>& x) {
+    PlannedPoint p;
+    p.phase = phase;
+    p.point = x;
+    p.estimates = test->Estimate(ParametersAt(spec, x));
+    if (phase.rfind("reference:", 0) != 0) p.skipped_because = prerun.Why(x);
+    planned.push_back(std::move(p));
+  };
+  if (spec.search.initial_design.points > 0) {
+    for (const std::vector<double>& x : InitialDesign(spec, prerun)) add("design", x);
+  } else {
+    add("start", StartPoint(spec));
+  }
+  if (spec.kind == StudyKind::kOptimize) {
+    for (const ReferenceDesignSpec& ref : spec.confirm.references) add("reference:" + ref.name, ref.point);
+  }
+  return planned;
+}
 
 void CheckBeforeRun(const StudySpec& spec) {
   std::unique_ptr<VirtualTest> test = MakeVirtualTest(spec.test.name);
@@ -765,10 +816,7 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
       }
       std::vector<double> x0 = StartPoint(spec);
       if (spec.search.initial_design.points > 0) {
-        opt::LatinHypercubeOptions lhs;
-        lhs.points = spec.search.initial_design.points;
-        lhs.seed = spec.search.seed;
-        evaluator.EvaluateBatch(opt::LatinHypercube(space, lhs), "design");
+        evaluator.EvaluateBatch(InitialDesign(spec, prerun), "design");
         if (evaluator.best()) x0 = evaluator.best()->point;
       }
       const opt::NloptSearch search(ToSearchOptions(spec.search));

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,20 @@ struct StudyOutcome {
 // parameters, the test accepts its parameters at the start point (its own Check()), the
 // objective and constraint metrics are ones it reports. Throws ConfigError listing every issue.
 void CheckBeforeRun(const StudySpec& spec);
+
+// A point an optimize or calibrate study will run whatever its search does — the initial
+// design's points (the same Latin hypercube as the run), the start point when there is no
+// initial design, and the confirmation's references — with the test's pre-run estimates there
+// (VirtualTest::Estimate: particle counts, cost) and why the pre-run constraints would skip it
+// ("" when it runs; references always run: the constraints bind the search only).
+// `interlock check` prints them, so that a study can be sized before it runs.
+struct PlannedPoint {
+  std::string phase;  // "design", "start" or "reference:NAME"
+  std::vector<double> point;
+  std::map<std::string, double> estimates;
+  std::string skipped_because;
+};
+std::vector<PlannedPoint> PlannedPoints(const StudySpec& spec);
 
 // Throws ConfigError for problems found before any evaluation (unknown test, parameters the
 // test rejects, an objective metric the test does not report), StoreError for store problems.

@@ -417,10 +417,27 @@ std::vector<std::string> CyclicPlateTest::Metrics() const {
 }
 
 std::vector<std::string> CyclicPlateTest::Estimates() const {
-  return {"estimated_particles", "estimated_fines", "estimated_coarse", "giroud_han_rut",
+  return {"estimated_particles", "estimated_fines", "estimated_coarse",
+          "estimated_time_step", "estimated_cost", "giroud_han_rut",
           "giroud_han_rut_unstabilized", "giroud_han_rut_extrapolated",
           "giroud_han_rut_unstabilized_extrapolated"};
 }
+
+namespace {
+
+// The smallest particle diameter the specimen's gradation holds [m]: the binary mixture's
+// fines, or a sieve table's largest size still at 0 % passing (where its curve starts).
+double SmallestDiameter(const cy::SpecimenSpec& s) {
+  if (!s.sieve) return s.mixture.FineDiameter();
+  const gradation::SieveTable& t = *s.sieve;
+  double smallest = t.sizes.front();
+  for (std::size_t i = 0; i < t.sizes.size() && t.percent_passing[i] <= 0.0; ++i) {
+    smallest = t.sizes[i];
+  }
+  return smallest;
+}
+
+}  // namespace
 
 std::map<std::string, double> CyclicPlateTest::Estimate(const nlohmann::json& parameters) const {
   std::vector<ConfigIssue> issues;
@@ -440,6 +457,20 @@ std::map<std::string, double> CyclicPlateTest::Estimate(const nlohmann::json& pa
       out["estimated_fines"] = static_cast<double>(c.fine);
       out["estimated_particles"] = static_cast<double>(c.coarse + c.fine);
     }
+    // The cost of a design: its particles times the steps per simulated second. The smallest
+    // sphere sets the step (engine/world.cc, PrepareTimeStep: dt = sqrt(m / k) translational,
+    // sqrt(I / (ks·r²)) rotational; the geogrid's inertia is scaled to match the aggregate's,
+    // and the plate and surcharge are far heavier), so the cost grows as N / Dmin^1.5 with
+    // constant springs; the preparation and the loading run over similar simulated times for
+    // every gradation, so this ranks designs by their run time.
+    const double d_min = SmallestDiameter(s);
+    const double mass = s.aggregate.density * M_PI * d_min * d_min * d_min / 6.0;
+    const cy::AggregateContact& a = s.aggregate;
+    const double translational = std::sqrt(mass / std::max(a.normal_stiffness, a.shear_stiffness));
+    const double rotational = std::sqrt(0.4 * mass / a.shear_stiffness);
+    const double step = s.time_step_safety * std::min(translational, rotational);
+    out["estimated_time_step"] = step;
+    out["estimated_cost"] = out["estimated_particles"] / step;
   } catch (const std::exception&) {
     // An invalid point has no estimate (Check() says why).
   }

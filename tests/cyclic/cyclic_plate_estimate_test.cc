@@ -9,6 +9,7 @@
 
 #include "study/design_methods/giroud_han.h"
 #include "study/gradation/binary_mixture.h"
+#include "engine/world.h"
 #include "study/virtual_tests/virtual_test.h"
 
 namespace interlock {
@@ -37,6 +38,51 @@ TEST(CyclicPlateEstimate, ParticleCountsAreThePreparationsCounts) {
       test->Estimate({{"dmax_over_rib", 0.3}, {"size_ratio", 7.0}, {"fines_mass_fraction", 0.6}});
   EXPECT_GT(fine.at("estimated_fines"), 100.0 * e.at("estimated_fines"));
   for (const std::string& name : test->Estimates()) EXPECT_TRUE(e.count(name)) << name;
+}
+
+// The estimated step is the engine's own step for the specimen's smallest sphere (a world
+// holding one fine and one coarse sphere of the aggregate), and the cost follows N / Dmin^1.5.
+TEST(CyclicPlateEstimate, TimeStepIsTheEnginesStepForTheFines) {
+  const auto test = MakeVirtualTest("cyclic_plate");
+  const nlohmann::json bm50 = {{"dmax_over_rib", 0.5}, {"size_ratio", 2.1}, {"fines_mass_fraction", 0.4}};
+  const std::map<std::string, double> e = test->Estimate(bm50);
+  WorldOptions options;
+  options.time_step_safety = 0.3;  // the specimen's default time_step_safety
+  Domain d;
+  d.lower = {0.0, 0.0, 0.0};
+  d.upper = {1.0, 1.0, 1.0};
+  World world(options, d);
+  Material stone;
+  stone.density = 2650.0;
+  stone.contact.normal_stiffness = 2.0e7;
+  stone.contact.shear_stiffness = 1.0e7;
+  stone.contact.friction = 0.7;
+  world.AddMaterial(stone);
+  SphereSpec fine;
+  fine.position = {0.2, 0.5, 0.5};
+  fine.radius = 0.5 * 0.030 / 2.1;
+  world.AddSphere(fine);
+  SphereSpec coarse;
+  coarse.position = {0.7, 0.5, 0.5};
+  coarse.radius = 0.015;
+  world.AddSphere(coarse);
+  world.Prepare();
+  EXPECT_NEAR(e.at("estimated_time_step"), world.time_step(), 1e-12 * world.time_step());
+  EXPECT_DOUBLE_EQ(e.at("estimated_cost"), e.at("estimated_particles") / e.at("estimated_time_step"));
+
+  // Halving the fines' diameter shrinks the step by 2^1.5 and multiplies the fines by 8, so the
+  // cost grows by more than the step alone.
+  const std::map<std::string, double> finer =
+      test->Estimate({{"dmax_over_rib", 0.5}, {"size_ratio", 4.2}, {"fines_mass_fraction", 0.4}});
+  EXPECT_NEAR(e.at("estimated_time_step") / finer.at("estimated_time_step"), std::pow(2.0, 1.5), 1e-9);
+  EXPECT_GT(finer.at("estimated_cost"), 2.0 * std::pow(2.0, 1.5) * e.at("estimated_cost"));
+  // A sieve gradation's step is set by where its curve starts (the largest size at 0 %).
+  const std::map<std::string, double> sieve = test->Estimate(
+      {{"sieve", {{"sizes", {0.005, 0.010, 0.020}}, {"percent_passing", {0.0, 40.0, 100.0}}}}});
+  const std::map<std::string, double> sieve_coarser = test->Estimate(
+      {{"sieve", {{"sizes", {0.010, 0.020}}, {"percent_passing", {0.0, 100.0}}}}});
+  EXPECT_NEAR(sieve_coarser.at("estimated_time_step") / sieve.at("estimated_time_step"),
+              std::pow(2.0, 1.5), 1e-9);
 }
 
 TEST(CyclicPlateEstimate, GiroudHanFiguresFollowTheLayerAndTheLoad) {

@@ -171,5 +171,24 @@ TEST(LatinHypercube, OptionsValidate) {
   ExpectInvalid([] { LatinHypercube(DesignSpace{}, LatinHypercubeOptions{}); }, {"no variables"});
 }
 
+// The greedy maximin subset: the centre first, then the points farthest from those chosen; a
+// cluster of near-duplicates contributes one point, not several.
+TEST(MaximinSubset, CentreFirstThenTheFarthestPoints) {
+  DesignSpace space;
+  space.variables = {Continuous("a", 0.0, 10.0), Continuous("b", -1.0, 1.0)};
+  const DesignPoints candidates = {{0.1, -0.99}, {0.0, -1.0}, {10.0, 1.0}, {0.2, -0.98},
+                                   {5.2, 0.1},   {10.0, -1.0}, {0.0, 1.0}};
+  const DesignPoints chosen = MaximinSubset(space, candidates, 5);
+  ASSERT_EQ(chosen.size(), 5u);
+  EXPECT_EQ(chosen[0], (std::vector<double>{5.2, 0.1}));
+  std::set<std::vector<double>> corners(chosen.begin() + 1, chosen.end());
+  // Of the cluster near (0, -1), only one point (the corner itself, the farthest from the
+  // centre) is taken; the other three corners complete the set.
+  EXPECT_EQ(corners, (std::set<std::vector<double>>{{0.0, -1.0}, {10.0, 1.0}, {10.0, -1.0}, {0.0, 1.0}}));
+  EXPECT_EQ(MaximinSubset(space, candidates, 10), candidates);
+  EXPECT_TRUE(MaximinSubset(space, candidates, 0).empty());
+  EXPECT_THROW(MaximinSubset(space, candidates, -1), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace interlock::optimizers

@@ -101,6 +101,50 @@ TEST(OptimizeStages, PrerunConstraintSkipsPointsAndConfirmationRunsTheBest) {
   std::filesystem::remove_all(dir);
 }
 
+// feasible_only: the initial design is spread over the budget's region, so none of its points
+// is skipped, the same as the plain Latin hypercube of that size would skip several; the
+// points are those PlannedPoints (what `interlock check` prints) announced, in that order.
+TEST(OptimizeStages, FeasibleOnlyInitialDesignSpreadsOverTheFeasibleRegion) {
+  std::string text = kBudgeted;
+  const std::string plain = R"("points": 12})";
+  text.replace(text.find(plain), plain.size(), R"("points": 12, "feasible_only": true})");
+  const std::vector<PlannedPoint> planned = PlannedPoints(Parse(text));
+  ASSERT_EQ(planned.size(), 13u);  // 12 designs and the reference
+  const std::vector<PlannedPoint> plain_planned = PlannedPoints(Parse(kBudgeted));
+  int plain_skipped = 0;
+  for (const PlannedPoint& p : plain_planned) plain_skipped += !p.skipped_because.empty();
+  EXPECT_GT(plain_skipped, 0);
+  double smallest_gap = 1e300;
+  for (std::size_t i = 0; i < 12; ++i) {
+    EXPECT_EQ(planned[i].phase, "design");
+    EXPECT_TRUE(planned[i].skipped_because.empty()) << planned[i].skipped_because;
+    EXPECT_LE(std::hypot(planned[i].point[0], planned[i].point[1]), 1.5);
+    for (std::size_t j = 0; j < i; ++j) {
+      smallest_gap = std::min(smallest_gap, std::hypot(planned[i].point[0] - planned[j].point[0],
+                                                       planned[i].point[1] - planned[j].point[1]));
+    }
+  }
+  // Spread out: 12 points in the feasible part of the disc (area ≈ 4.9) sit ~0.6 apart if
+  // evenly spaced; clustered points would not keep 0.2 from each other.
+  EXPECT_GT(smallest_gap, 0.2);
+  EXPECT_EQ(planned[12].phase, "reference:corner");
+  EXPECT_TRUE(planned[12].skipped_because.empty());
+
+  const std::string dir = TempDir("feasible_only");
+  const StudyOutcome out = RunText(text, dir);
+  const auto store = ResultStore::OpenReadOnly(out.store_path);
+  std::vector<std::vector<double>> designs;
+  for (const EvaluationRecord& r : store->evaluations()) {
+    if (r.phase == "design") {
+      EXPECT_NE(r.status, EvaluationStatus::kSkipped);
+      designs.push_back(r.point);
+    }
+  }
+  ASSERT_EQ(designs.size(), 12u);
+  for (std::size_t i = 0; i < 12; ++i) EXPECT_EQ(designs[i], planned[i].point);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(OptimizeStages, AReferenceThatBeatsTheBestIsPointedOut) {
   // The reference sits on the sphere's minimum, which the search gets near but not onto.
   std::string text = kBudgeted;
