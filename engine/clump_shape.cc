@@ -8,6 +8,7 @@
 #include "engine/clumps.h"
 #include "engine/error.h"
 #include "engine/format.h"
+#include "engine/free_rotation.h"
 
 namespace interlock {
 namespace {
@@ -160,32 +161,7 @@ ClumpShape ComputeClumpShape(const ClumpShapeSpec& spec) {
 }
 
 void RotateFree(Quat& orientation, Vec3& pi, const Vec3& inertia, double h) {
-  // One sub-flow: free rotation about principal axis a for time t. The body turns about its
-  // own axis a (q ← q ⊗ rot(e_a, θ)); the body-frame momentum, fixed in the world, turns by −θ
-  // (π ← rot(e_a, −θ)·π). The angle is taken through the Cayley map, tan(θ/2) = t·π_a/(2·I_a),
-  // so that both rotations are exactly orthogonal and exactly the same without any sine or
-  // cosine; θ differs from t·π_a/I_a by O(θ³), within the second-order error of the scheme
-  // (the splitting stays symmetric, hence time-reversible).
-  auto sub = [&](int a, double t) {
-    const double half_tan = 0.5 * t * pi[a] / inertia[a];  // tan(θ/2)
-    const double inv = 1.0 / (1.0 + half_tan * half_tan);
-    const double c = (1.0 - half_tan * half_tan) * inv, s = 2.0 * half_tan * inv;  // cos θ, sin θ
-    const int b = (a + 1) % 3, d = (a + 2) % 3;
-    const double pb = pi[b], pd = pi[d];
-    pi[b] = c * pb + s * pd;
-    pi[d] = -s * pb + c * pd;
-    // rot(e_a, θ) = (cos θ/2, sin θ/2·e_a) ∝ (1, tan(θ/2)·e_a): composed unnormalized, the
-    // product is normalized once at the end.
-    Quat r{1.0, 0.0, 0.0, 0.0};
-    (a == 0 ? r.x : (a == 1 ? r.y : r.z)) = half_tan;
-    orientation = orientation * r;
-  };
-  sub(0, 0.5 * h);
-  sub(1, 0.5 * h);
-  sub(2, h);
-  sub(1, 0.5 * h);
-  sub(0, 0.5 * h);
-  orientation = Normalized(orientation);
+  free_rotation_detail::RotateFreeAny(orientation, pi, inertia, h);  // engine/free_rotation.h
 }
 
 }  // namespace interlock

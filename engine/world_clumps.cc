@@ -12,6 +12,7 @@
 
 #include "engine/error.h"
 #include "engine/format.h"
+#include "engine/free_rotation.h"
 #include "engine/local_damping.h"
 #include "engine/world.h"
 
@@ -271,20 +272,27 @@ namespace {
 // The first half of a clump's step: half kick with the forces of the last step, drift, free
 // rotation, and the pebbles follow (positions, velocities; forces cleared for the contact
 // stage). Shared by the predict stage and by the integrate pass running on into the next step.
-// Returns the largest squared pebble displacement since the last rebuild.
-inline double PredictClump(Clumps& c, Bodies& b, const Vec3* position_at_build, std::size_t k,
-                           double dt) {
+// Each returns the largest squared pebble displacement since the last rebuild.
+//
+// It comes in three parts so that two clumps can share the free rotation's lanes
+// (engine/free_rotation.h): the kick and drift, which return the body-frame angular momentum;
+// the rotation; and the pebbles placed from the new orientation. `rotation` is the clump's
+// rotation matrix at the start (the integrate pass has it already); a clump at rest in rotation
+// keeps its orientation, so the same matrix places its pebbles.
+inline bool Turning(const Vec3& pi) { return pi.x != 0.0 || pi.y != 0.0 || pi.z != 0.0; }
+
+inline Vec3 KickDriftClump(Clumps& c, std::size_t k, double dt, const Rotation& rotation) {
   const double half_dt = 0.5 * dt;
   c.velocity[k] += (half_dt * c.inv_mass[k]) * c.force[k];
   c.angular_momentum[k] += half_dt * c.torque[k];
   c.force[k] = Vec3{};
   c.torque[k] = Vec3{};
   c.position[k] += dt * c.velocity[k];
-  Vec3 pi = Rotation(c.orientation[k]).TransposeTimes(c.angular_momentum[k]);
-  if (pi.x != 0.0 || pi.y != 0.0 || pi.z != 0.0) {
-    RotateFree(c.orientation[k], pi, c.principal_inertia[k], dt);
-  }
-  const Rotation rotation(c.orientation[k]);
+  return rotation.TransposeTimes(c.angular_momentum[k]);
+}
+
+inline double PlacePebbles(Clumps& c, Bodies& b, const Vec3* position_at_build, std::size_t k,
+                           const Vec3& pi, const Rotation& rotation) {
   const Vec3 inertia = c.principal_inertia[k];
   c.angular_momentum[k] = rotation * pi;
   const Vec3 w = rotation * Vec3{pi.x / inertia.x, pi.y / inertia.y, pi.z / inertia.z};
@@ -304,6 +312,40 @@ inline double PredictClump(Clumps& c, Bodies& b, const Vec3* position_at_build, 
   return max_sq;
 }
 
+inline double PredictClump(Clumps& c, Bodies& b, const Vec3* position_at_build, std::size_t k,
+                           double dt, const Rotation& rotation) {
+  Vec3 pi = KickDriftClump(c, k, dt, rotation);
+  if (!Turning(pi)) return PlacePebbles(c, b, position_at_build, k, pi, rotation);
+  RotateFree(c.orientation[k], pi, c.principal_inertia[k], dt);
+  return PlacePebbles(c, b, position_at_build, k, pi, Rotation(c.orientation[k]));
+}
+
+// Clumps k and l, their rotations in the two lanes: the same bits as PredictClump on each.
+inline double PredictClumpPair(Clumps& c, Bodies& b, const Vec3* position_at_build,
+                               std::size_t k, std::size_t l, double dt, const Rotation& rotation0,
+                               const Rotation& rotation1) {
+  Vec3 pi0 = KickDriftClump(c, k, dt, rotation0), pi1 = KickDriftClump(c, l, dt, rotation1);
+  const bool turning0 = Turning(pi0), turning1 = Turning(pi1);
+  if (turning0 && turning1) {
+    Quat2 orientation = Quat2::Pack(c.orientation[k], c.orientation[l]);
+    Vec3x2 pi = Vec3x2::Pack(pi0, pi1);
+    RotateFreeX2(orientation, pi, Vec3x2::Pack(c.principal_inertia[k], c.principal_inertia[l]), dt);
+    c.orientation[k] = orientation.Lane(0);
+    c.orientation[l] = orientation.Lane(1);
+    pi0 = pi.Lane(0);
+    pi1 = pi.Lane(1);
+  } else if (turning0) {
+    RotateFree(c.orientation[k], pi0, c.principal_inertia[k], dt);
+  } else if (turning1) {
+    RotateFree(c.orientation[l], pi1, c.principal_inertia[l], dt);
+  }
+  const double sq0 = PlacePebbles(c, b, position_at_build, k, pi0,
+                                  turning0 ? Rotation(c.orientation[k]) : rotation0);
+  const double sq1 = PlacePebbles(c, b, position_at_build, l, pi1,
+                                  turning1 ? Rotation(c.orientation[l]) : rotation1);
+  return std::max(sq0, sq1);
+}
+
 }  // namespace
 
 double World::ClumpPredict() {
@@ -313,10 +355,18 @@ double World::ClumpPredict() {
   const Vec3* position_at_build = state_.position_at_build.data();
   double max_sq = 0.0;
   const auto n = static_cast<std::int64_t>(c.size());
+  const std::int64_t pairs = n / 2;
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : max_sq) \
     if (n >= kParallelClumps)
-  for (std::int64_t k = 0; k < n; ++k) {
-    max_sq = std::max(max_sq, PredictClump(c, b, position_at_build, k, dt));
+  for (std::int64_t j = 0; j < pairs; ++j) {
+    const std::size_t k = 2 * j, l = k + 1;
+    max_sq = std::max(max_sq, PredictClumpPair(c, b, position_at_build, k, l, dt,
+                                               Rotation(c.orientation[k]),
+                                               Rotation(c.orientation[l])));
+  }
+  if (n % 2 != 0) {
+    const std::size_t k = n - 1;
+    max_sq = std::max(max_sq, PredictClump(c, b, position_at_build, k, dt, Rotation(c.orientation[k])));
   }
   return max_sq;
 }
@@ -336,46 +386,83 @@ double World::ClumpIntegrate(std::uint32_t& bad_clump, bool run_on) {
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(min : bad) \
     reduction(+ : damping_dissipated, applied_work) reduction(max : max_sq) \
     if (n >= kParallelClumps)
-  for (std::int64_t k = 0; k < n; ++k) {
-    // Gather: the pebbles' forces (already summed over threads by the sphere pass) and their
-    // moments about the centre of mass, with the lever arm from the orientation (exact, and
-    // free of the periodic images of the pebble positions).
-    const Rotation rotation(c.orientation[k]);
-    Vec3 contact, tq;
-    for (std::uint32_t p = c.first_pebble[k]; p < c.first_pebble[k + 1]; ++p) {
-      const std::uint32_t i = c.pebble_slot[p];
-      const Vec3 arm = rotation * c.pebble_offset[p];
-      contact += b.force[i];
-      tq += Cross(arm, b.force[i]) + b.torque[i];
+  for (std::int64_t j = 0; j < (n + 1) / 2; ++j) {
+    // The pebbles of the pair two ahead: their slots follow the spatial sort, not the clump
+    // order, so the hardware prefetcher cannot guess them, and the passes below would stall on
+    // each of their cache lines.
+    for (std::int64_t ahead = 2 * j + 4; ahead < std::min<std::int64_t>(2 * j + 6, n); ++ahead) {
+      for (std::uint32_t p = c.first_pebble[ahead]; p < c.first_pebble[ahead + 1]; ++p) {
+        const std::uint32_t i = c.pebble_slot[p];
+        __builtin_prefetch(&b.force[i]);
+        __builtin_prefetch(&b.torque[i]);
+        if (run_on) {
+          __builtin_prefetch(&b.position[i], 1);
+          __builtin_prefetch(&b.velocity[i], 1);
+          __builtin_prefetch(&b.angular_velocity[i], 1);
+          __builtin_prefetch(&position_at_build[i]);
+        }
+      }
     }
-    c.contact_force[k] = contact;
-    Vec3 f = contact + c.applied_force[k] + c.mass[k] * gravity;
-    if constexpr (kTrackEnergy) applied_work += Dot(c.applied_force[k], c.velocity[k]) * dt;
-    if (c.free_dofs[k] != kAllDofs) RemoveGuideReaction(c.free_dofs[k], f, tq);
-    if (alpha > 0.0) {  // engine/local_damping.h
-      const double power =
-          ApplyLocalDamping(alpha, c.velocity[k], c.angular_velocity[k], f, tq);
-      if constexpr (kTrackEnergy) damping_dissipated += power * dt;
-    }
-    c.force[k] = f;
-    c.torque[k] = tq;
-    c.velocity[k] += (half_dt * c.inv_mass[k]) * f;
-    c.angular_momentum[k] += half_dt * tq;
-    if (c.free_dofs[k] != kAllDofs) HoldLockedDofs(c, k);  // a guided clump
-    const Vec3 inertia = c.principal_inertia[k];
-    const Vec3 pi = rotation.TransposeTimes(c.angular_momentum[k]);
-    const Vec3 w = rotation * Vec3{pi.x / inertia.x, pi.y / inertia.y, pi.z / inertia.z};
-    c.angular_velocity[k] = w;
-    const Vec3 check = c.velocity[k] + w;
-    if (!std::isfinite(check.x + check.y + check.z)) bad = std::min(bad, std::uint32_t(k));
-    if (run_on) {  // straight on into the next step's first half (World::Run)
-      max_sq = std::max(max_sq, PredictClump(c, b, position_at_build, k, dt));
+    // The second half of clump k's step; returns the clump's rotation matrix (its orientation
+    // is not changed here), which the first half of the next step starts from.
+    auto integrate = [&](std::int64_t k) -> Rotation {
+      // Gather: the pebbles' forces (already summed over threads by the sphere pass) and their
+      // moments about the centre of mass, with the lever arm from the orientation (exact, and
+      // free of the periodic images of the pebble positions).
+      const Rotation rotation(c.orientation[k]);
+      Vec3 contact, tq;
+      for (std::uint32_t p = c.first_pebble[k]; p < c.first_pebble[k + 1]; ++p) {
+        const std::uint32_t i = c.pebble_slot[p];
+        const Vec3 arm = rotation * c.pebble_offset[p];
+        contact += b.force[i];
+        tq += Cross(arm, b.force[i]) + b.torque[i];
+      }
+      c.contact_force[k] = contact;
+      Vec3 f = contact + c.applied_force[k] + c.mass[k] * gravity;
+      if constexpr (kTrackEnergy) applied_work += Dot(c.applied_force[k], c.velocity[k]) * dt;
+      if (c.free_dofs[k] != kAllDofs) RemoveGuideReaction(c.free_dofs[k], f, tq);
+      if (alpha > 0.0) {  // engine/local_damping.h
+        const double power =
+            ApplyLocalDamping(alpha, c.velocity[k], c.angular_velocity[k], f, tq);
+        if constexpr (kTrackEnergy) damping_dissipated += power * dt;
+      }
+      c.force[k] = f;
+      c.torque[k] = tq;
+      c.velocity[k] += (half_dt * c.inv_mass[k]) * f;
+      c.angular_momentum[k] += half_dt * tq;
+      if (c.free_dofs[k] != kAllDofs) HoldLockedDofs(c, k);  // a guided clump
+      if (run_on) {
+        // The next step's first half (below) sets the angular velocity from the momentum after
+        // its kick; computing it here too would be thrown away. The momentum is finite
+        // exactly when that angular velocity will be (the inertia is positive and finite).
+        const Vec3 check = c.velocity[k] + c.angular_momentum[k];
+        if (!std::isfinite(check.x + check.y + check.z)) bad = std::min(bad, std::uint32_t(k));
+        return rotation;
+      }
+      const Vec3 inertia = c.principal_inertia[k];
+      const Vec3 pi = rotation.TransposeTimes(c.angular_momentum[k]);
+      const Vec3 w = rotation * Vec3{pi.x / inertia.x, pi.y / inertia.y, pi.z / inertia.z};
+      c.angular_velocity[k] = w;
+      const Vec3 check = c.velocity[k] + w;
+      if (!std::isfinite(check.x + check.y + check.z)) bad = std::min(bad, std::uint32_t(k));
+      for (std::uint32_t p = c.first_pebble[k]; p < c.first_pebble[k + 1]; ++p) {
+        const std::uint32_t i = c.pebble_slot[p];
+        b.velocity[i] = c.velocity[k] + Cross(w, rotation * c.pebble_offset[p]);
+        b.angular_velocity[i] = w;
+      }
+      return rotation;
+    };
+    const std::int64_t k = 2 * j;
+    const Rotation rotation0 = integrate(k);
+    if (2 * j + 1 == n) {
+      if (run_on) max_sq = std::max(max_sq, PredictClump(c, b, position_at_build, k, dt, rotation0));
       continue;
     }
-    for (std::uint32_t p = c.first_pebble[k]; p < c.first_pebble[k + 1]; ++p) {
-      const std::uint32_t i = c.pebble_slot[p];
-      b.velocity[i] = c.velocity[k] + Cross(w, rotation * c.pebble_offset[p]);
-      b.angular_velocity[i] = w;
+    const std::int64_t l = k + 1;
+    const Rotation rotation1 = integrate(l);
+    if (run_on) {  // straight on into the next step's first half (World::Run)
+      max_sq = std::max(max_sq, PredictClumpPair(c, b, position_at_build, k, l, dt, rotation0,
+                                                 rotation1));
     }
   }
   if constexpr (kTrackEnergy) {

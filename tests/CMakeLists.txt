@@ -14,6 +14,8 @@ add_executable(engine_tests
   engine/bond_break_test.cc
   engine/linear_contact_x2_test.cc
   engine/contact_lanes_test.cc
+  engine/free_rotation_test.cc
+  engine/clump_lanes_test.cc
   engine/bond_lanes_test.cc
 )
 target_link_libraries(engine_tests PRIVATE interlock_study GTest::gtest_main)
