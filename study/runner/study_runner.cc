@@ -134,7 +134,7 @@ class Evaluator {
           ++computed_;
           const EvaluationRecord& stored = store_.Append(std::move(record));
           indices[p] = stored.index;
-          progress_.Update(offset_ + used_, BestText());
+          progress_.Update(offset_ + finished(), BestText());
           continue;
         }
       }
@@ -181,7 +181,7 @@ class Evaluator {
       pending_index[k] = stored.index;
       indices[pending_slot[k]] = stored.index;
       Consider(store_.evaluations().at(static_cast<std::size_t>(stored.index)));
-      progress_.Update(offset_ + used_, BestText());
+      progress_.Update(offset_ + finished(), BestText());
     };
     auto on_done = [&](std::size_t task, const TestOutcome& outcome) {
       const auto [k, r] = slot_of_task.at(task);
@@ -210,7 +210,7 @@ class Evaluator {
     // Under MPI the runs happen elsewhere: count their batch's wall time as test time.
     if (runner_.workers() > 1) test_seconds_ += batch_seconds;
     for (const auto& [slot, k] : repeats) indices[slot] = pending_index[k];
-    if (pending.empty()) progress_.Update(offset_ + used_, BestText());
+    if (pending.empty()) progress_.Update(offset_ + finished(), BestText());
     return indices;
   }
 
@@ -301,6 +301,10 @@ class Evaluator {
     return best_index_ < 0 ? nullptr : &store_.evaluations().at(static_cast<std::size_t>(best_index_));
   }
   std::int64_t used() const { return used_; }
+  // Evaluations finished: stored in this session or found in the store. (used_ counts a batch's
+  // points as soon as the batch starts, so the progress line would show them done, and its
+  // time left would shrink, while they still run.)
+  std::int64_t finished() const { return computed_ + reused_; }
   std::int64_t computed() const { return computed_; }
   std::int64_t reused() const { return reused_; }
   // Replicates of evaluations left incomplete by an earlier session, taken from the store.
@@ -744,7 +748,8 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
       planned += spec.confirm.best + static_cast<std::int64_t>(spec.confirm.references.size());
     }
   }
-  Progress progress(spec.name, planned, options.quiet, options.progress);
+  Progress progress(spec.name, planned, options.quiet, options.progress,
+                    options.progress_interval_s);
   LocalTaskRunner local_runner(options.jobs);
   TaskRunner& runner = options.task_runner ? *options.task_runner : local_runner;
   Evaluator evaluator(spec, runner, *store, metric, maximize, progress);

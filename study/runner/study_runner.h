@@ -30,6 +30,7 @@ struct RunnerOptions {
   OpenMode mode = OpenMode::kCreate;   // kResume (--resume), kForce (--force)
   bool quiet = false;                  // no progress line
   std::FILE* progress = stderr;
+  double progress_interval_s = 10.0;  // least time between two progress lines off a terminal
   TaskRunner* task_runner = nullptr;  // where runs happen; nullptr: in this process ...
   int jobs = 1;                       // ... with this many runs at a time (threads)
 };

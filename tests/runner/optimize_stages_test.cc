@@ -145,6 +145,39 @@ TEST(OptimizeStages, FeasibleOnlyInitialDesignSpreadsOverTheFeasibleRegion) {
   std::filesystem::remove_all(dir);
 }
 
+// The progress line counts finished evaluations, not a batch's points the moment the batch
+// starts: on a fresh run each line follows one more finished (or skipped) evaluation, so its
+// k-th line says at most k, and the time left is not cut short while the batch still runs.
+TEST(OptimizeStages, ProgressCountsFinishedEvaluationsOnly) {
+  const std::string dir = TempDir("progress");
+  const std::string log_path = dir + ".progress";
+  std::FILE* log = std::fopen(log_path.c_str(), "w+");
+  ASSERT_NE(log, nullptr);
+  RunnerOptions o;
+  o.out_dir = dir;
+  o.jobs = 2;
+  o.progress = log;  // a file, not a terminal: plain lines ...
+  o.progress_interval_s = 0.0;  // ... every one of them
+  const StudyOutcome out = RunStudy(Parse(kBudgeted), kBudgeted, o);
+  std::fclose(log);
+  std::ifstream in(log_path);
+  std::string line;
+  std::vector<long> done;
+  while (std::getline(in, line)) {
+    const std::size_t open = line.find("] "), slash = line.find('/');
+    if (open == std::string::npos || slash == std::string::npos) continue;
+    done.push_back(std::stol(line.substr(open + 2, slash - open - 2)));
+  }
+  ASSERT_GT(done.size(), 12u);  // at least the initial design's 12 lines and the last one
+  for (std::size_t k = 0; k < done.size(); ++k) {
+    EXPECT_LE(done[k], static_cast<long>(k + 1)) << "line " << k + 1;
+    if (k > 0) EXPECT_GE(done[k], done[k - 1]) << "line " << k + 1;
+  }
+  EXPECT_EQ(done.back(), out.evaluations);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(log_path);
+}
+
 TEST(OptimizeStages, AReferenceThatBeatsTheBestIsPointedOut) {
   // The reference sits on the sphere's minimum, which the search gets near but not onto.
   std::string text = kBudgeted;
