@@ -96,19 +96,10 @@ void RotateFreeAny(Q& q, V& pi, const V& inertia, R h) {
 }  // namespace free_rotation_detail
 
 // Two bodies' RotateFree (clumps.h) at once, lane by lane, with the same bits as one at a time.
-// A lane whose body-frame momentum is zero is left as it was (the clump pass skips the rotation
-// of such a clump, and normalizing its orientation again would change its last bits).
+// Both must be turning (a non-zero body-frame momentum): the clump pass skips the rotation of a
+// clump at rest, whose orientation normalized again would change its last bits.
 inline void RotateFreeX2(Quat2& orientation, Vec3x2& pi, const Vec3x2& inertia, double h) {
-  const Quat2 q0 = orientation;
-  const Vec3x2 pi0 = pi;
   free_rotation_detail::RotateFreeAny(orientation, pi, inertia, Broadcast(h));
-  const Double2 zero = Broadcast(0.0);
-  const Mask2 still = (pi0.x == zero) & (pi0.y == zero) & (pi0.z == zero);
-  if (AnyLane(still)) {
-    orientation = {still ? q0.w : orientation.w, still ? q0.x : orientation.x,
-                   still ? q0.y : orientation.y, still ? q0.z : orientation.z};
-    pi = Select(still, pi0, pi);
-  }
 }
 
 }  // namespace interlock

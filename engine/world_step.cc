@@ -268,23 +268,10 @@ void World::IntegrateStage(RunStatus& status, bool run_on) {
   {
     const auto [begin, end] = ThreadBodyRange(omp_get_thread_num());
     for (std::size_t i = begin; i < end; ++i) {
-      if (has_clumps && b.clump[i] != kNotInClump) {
-        // A pebble: ClumpIntegrate gathers its force, once the threads' buffers are summed in.
-        // (On one thread there is nothing to sum, and the pebble is not touched at all.)
-        if (buffers > 0) {
-          Vec3 f = b.force[i];
-          Vec3 tq = b.torque[i];
-          for (int t = 0; t < buffers; ++t) {
-            f += force_buffers_[t][i];
-            tq += torque_buffers_[t][i];
-            force_buffers_[t][i] = Vec3{};
-            torque_buffers_[t][i] = Vec3{};
-          }
-          b.force[i] = f;
-          b.torque[i] = tq;
-        }
-        continue;
-      }
+      // A pebble: ClumpIntegrate gathers its force once the threads' buffers are summed in; on
+      // one thread there is nothing to sum, and the pebble is not touched at all.
+      const bool pebble = has_clumps && b.clump[i] != kNotInClump;
+      if (pebble && buffers == 0) continue;
       Vec3 f = b.force[i];
       Vec3 tq = b.torque[i];
       for (int t = 0; t < buffers; ++t) {
@@ -292,6 +279,11 @@ void World::IntegrateStage(RunStatus& status, bool run_on) {
         tq += torque_buffers_[t][i];
         force_buffers_[t][i] = Vec3{};  // ready for the next step's contact stage
         torque_buffers_[t][i] = Vec3{};
+      }
+      if (pebble) {
+        b.force[i] = f;
+        b.torque[i] = tq;
+        continue;
       }
       if (b.inv_mass[i] > 0.0) {
         f += b.applied_force[i] + b.mass[i] * gravity;

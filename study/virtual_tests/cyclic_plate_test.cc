@@ -458,11 +458,12 @@ std::map<std::string, double> CyclicPlateTest::Estimate(const nlohmann::json& pa
       out["estimated_particles"] = static_cast<double>(c.coarse + c.fine);
     }
     // The cost of a design: its particles times the steps per simulated second. The smallest
-    // sphere sets the step (engine/world.cc, PrepareTimeStep: dt = sqrt(m / k) translational,
-    // sqrt(I / (ks·r²)) rotational; the geogrid's inertia is scaled to match the aggregate's,
-    // and the plate and surcharge are far heavier), so the cost grows as N / Dmin^1.5 with
-    // constant springs; the preparation and the loading run over similar simulated times for
-    // every gradation, so this ranks designs by their run time.
+    // sphere sets the step (engine/world.cc, World::ComputeTimeStep: dt = sqrt(m / k)
+    // translational, sqrt(I / (ks·r²)) rotational; the geogrid's inertia is scaled to match the
+    // aggregate's, and the plate and surcharge are far heavier), so the cost grows as
+    // N / Dmin^1.5 with constant springs; the preparation and the loading run over similar
+    // simulated times for every gradation, so this ranks designs by their run time. The
+    // geogrid's own spheres, the same for every gradation, are not counted.
     const double d_min = SmallestDiameter(s);
     const double mass = s.aggregate.density * M_PI * d_min * d_min * d_min / 6.0;
     const cy::AggregateContact& a = s.aggregate;

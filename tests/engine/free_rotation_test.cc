@@ -84,17 +84,10 @@ TEST(FreeRotation, TwoLanesGiveEachBodysBitsAlone) {
   for (int trial = 0; trial < 20000; ++trial) {
     Case a = RandomCase(rng), b = RandomCase(rng);
     b.h = a.h;  // one step for both, as in the clump pass
-    // A body at rest in either lane (or both) is left exactly as it was.
-    if (trial % 7 == 3) a.pi = Vec3{};
-    if (trial % 11 == 5) b.pi = Vec3{};
     Quat2 q = Quat2::Pack(a.orientation, b.orientation);
     Vec3x2 pi = Vec3x2::Pack(a.pi, b.pi);
     RotateFreeX2(q, pi, Vec3x2::Pack(a.inertia, b.inertia), a.h);
-    for (Case* c : {&a, &b}) {
-      if (c->pi.x != 0.0 || c->pi.y != 0.0 || c->pi.z != 0.0) {
-        RotateFree(c->orientation, c->pi, c->inertia, c->h);
-      }
-    }
+    for (Case* c : {&a, &b}) RotateFree(c->orientation, c->pi, c->inertia, c->h);
     ExpectSameBits(q.Lane(0), a.orientation, "lane 0 orientation", trial);
     ExpectSameBits(q.Lane(1), b.orientation, "lane 1 orientation", trial);
     ExpectSameBits(pi.Lane(0), a.pi, "lane 0 momentum", trial);
