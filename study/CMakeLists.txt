@@ -44,7 +44,10 @@ add_library(interlock_study
   design_methods/giroud_han.cc
   cyclic/specimen_file.cc
   metrics/heap_surface.cc
+  runner/evaluator.cc
+  runner/prerun_constraints.cc
   runner/progress.cc
+  runner/study_design.cc
   runner/study_runner.cc
   runner/task_runner.cc
   runner/mpi_session.cc

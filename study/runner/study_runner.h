@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "study/config/study_spec.h"
+#include "study/runner/study_design.h"  // ParametersAt
 #include "study/store/result_store.h"
 
 namespace interlock {
@@ -75,9 +76,5 @@ std::vector<PlannedPoint> PlannedPoints(const StudySpec& spec);
 // test rejects, an objective metric the test does not report), StoreError for store problems.
 StudyOutcome RunStudy(const StudySpec& spec, const std::string& config_text,
                       const RunnerOptions& options);
-
-// The design point written into a copy of the study document (each variable at its path) and
-// the test's parameters taken from it: what one evaluation runs.
-nlohmann::json ParametersAt(const StudySpec& spec, const std::vector<double>& point);
 
 }  // namespace interlock

@@ -171,7 +171,9 @@ TEST(OptimizeStages, ProgressCountsFinishedEvaluationsOnly) {
   ASSERT_GT(done.size(), 12u);  // at least the initial design's 12 lines and the last one
   for (std::size_t k = 0; k < done.size(); ++k) {
     EXPECT_LE(done[k], static_cast<long>(k + 1)) << "line " << k + 1;
-    if (k > 0) EXPECT_GE(done[k], done[k - 1]) << "line " << k + 1;
+    if (k > 0) {
+      EXPECT_GE(done[k], done[k - 1]) << "line " << k + 1;
+    }
   }
   EXPECT_EQ(done.back(), out.evaluations);
   std::filesystem::remove_all(dir);
