@@ -39,6 +39,8 @@ add_library(interlock_study
   cyclic/compaction_monitor.cc
   cyclic/settled_porosity_match.cc
   cyclic/layer_specimen.cc
+  cyclic/specimen_keys.cc
+  cyclic/specimen_spec.cc
   cyclic/plate_load.cc
   cyclic/world_frame.cc
   design_methods/giroud_han.cc

@@ -16,6 +16,7 @@
 #include "study/cyclic/layer_metrics.h"
 #include "study/cyclic/settled_porosity_match.h"
 #include "study/cyclic/specimen_file.h"
+#include "study/cyclic/specimen_keys.h"
 #include "study/geogrid/install_geogrid.h"
 #include "study/geogrid/tx_geogrid.h"
 #include "study/gradation/packing.h"
@@ -245,127 +246,6 @@ double GeogridCriticalStep(const SpecimenSpec& spec, const geogrid::GeogridGeome
   return probe.critical_time_step();
 }
 
-std::string Hex(double x) { return fmt::format("{:a}", x); }
-
-std::string SieveKey(const SpecimenSpec& s) {
-  if (!s.sieve) return "";
-  std::string key = fmt::format("|sieve|{}", s.max_particles);
-  for (std::size_t i = 0; i < s.sieve->sizes.size(); ++i) {
-    key += "|" + Hex(s.sieve->sizes[i]) + ":" + Hex(s.sieve->percent_passing[i]);
-  }
-  return key;
-}
-
-// Everything the lower lifts depend on.
-std::string BaseKey(const SpecimenSpec& s, std::uint64_t seed) {
-  const AggregateContact& a = s.aggregate;
-  return fmt::format(
-      "interlock-specimen-base-v1|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}",
-      Hex(s.mixture.dmax_over_rib), Hex(s.mixture.size_ratio), Hex(s.mixture.fines_mass_fraction),
-      Hex(s.mixture.rib_length), Hex(s.layer_thickness), Hex(s.target_porosity), s.periods_x,
-      s.periods_y, s.lifts, s.geogrid_lift, Hex(a.density), Hex(a.normal_stiffness),
-      Hex(a.shear_stiffness), Hex(a.friction), Hex(a.normal_damping), Hex(s.subgrade_stiffness),
-      Hex(s.subgrade_friction), Hex(s.preparation_friction), Hex(s.preparation_damping),
-      Hex(s.pour_solid_fraction), Hex(s.surcharge_pressure), Hex(s.settle_speed),
-      Hex(s.max_settle_time), Hex(s.time_step_safety), seed) + SieveKey(s);
-}
-
-// ... and the rest of the preparation (the geogrid, when there is one).
-std::string PreparedKey(const SpecimenSpec& s, std::uint64_t seed) {
-  std::string key = BaseKey(s, seed) + fmt::format("|{}|{}|{}", Hex(s.porosity_tolerance),
-                                                    Hex(s.max_compaction_time), s.stabilized);
-  if (s.compaction_porosity > 0.0) key += fmt::format("|compaction {}", Hex(s.compaction_porosity));
-  // Refusal matters only where no compaction_porosity ends the compaction first (reached, the
-  // specimen is the same bits with or without refusal watching; refused, there is none).
-  if (s.compact_to_refusal && s.compaction_porosity == 0.0) {
-    key += fmt::format("|refusal {} {}", Hex(s.refusal_porosity_change), Hex(s.refusal_window));
-    if (s.settled_porosity_target > 0.0) {
-      key += fmt::format("|settled {} {} {}", Hex(s.settled_porosity_target),
-                         Hex(s.settled_porosity_tolerance), s.settled_porosity_tries);
-    } else if (s.compaction_stop_porosity > 0.0) {
-      key += "|stop " + Hex(s.compaction_stop_porosity);
-    }
-  }
-  if (s.stabilized) {
-    const GeogridSpecimen& g = s.geogrid;
-    key += fmt::format("|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", g.product.name, Hex(g.product.sphere_radius),
-                       g.product.spheres_per_rib, Hex(g.product.radius_multiplier),
-                       Hex(g.bond.normal_stiffness), Hex(g.bond.shear_stiffness),
-                       Hex(g.bond.tensile_strength), Hex(g.material.contact.normal_stiffness),
-                       Hex(g.material.contact.friction), Hex(s.geogrid_inertia_scale));
-    // Appended only when not PFC's defaults, so that specimens prepared before these options
-    // existed keep their keys.
-    if (g.bond.moment_contribution != 1.0 || std::isfinite(g.bond.bending_yield_stress)) {
-      key += fmt::format("|{}|{}", Hex(g.bond.moment_contribution),
-                         Hex(g.bond.bending_yield_stress));
-    }
-  }
-  // Only the final settling sees it (the lower lifts' BaseKey does not): appended when set, so
-  // that specimens without it keep their keys.
-  if (s.aggregate.rolling_friction > 0.0) key += "|rolling " + Hex(s.aggregate.rolling_friction);
-  return key;
-}
-
-nlohmann::json RecordJson(const PreparedSpecimen& p) {
-  nlohmann::json lifts = nlohmann::json::array();
-  for (const LiftRecord& l : p.lifts) {
-    lifts.push_back({{"index", l.index}, {"spheres", l.spheres}, {"bottom", l.bottom},
-                     {"top", l.top}, {"porosity", l.porosity},
-                     {"simulated_time", l.simulated_time}});
-  }
-  return {{"lifts", lifts},
-          {"surface_height", p.surface_height},
-          {"layer_porosity", p.layer_porosity},
-          {"geogrid_height", p.geogrid_height},
-          {"geogrid_spheres", p.geogrid_spheres},
-          {"geogrid_bonds", p.geogrid_bonds},
-          {"geogrid_inertia_scale", p.geogrid_inertia_scale},
-          {"surcharge", p.surcharge},
-          {"surcharge_orientation",
-           {p.surcharge_orientation.w, p.surcharge_orientation.x, p.surcharge_orientation.y,
-            p.surcharge_orientation.z}},
-          {"simulated_time", p.simulated_time},
-          {"wall_seconds", p.prepared_wall_seconds},
-          {"porosity_before_compaction", p.porosity_before_compaction},
-          {"porosity_after_compaction", p.porosity_after_compaction},
-          {"compaction_time", p.compaction_time},
-          {"compaction_end", p.compaction_end},
-          {"compaction_tries", p.compaction_tries},
-          {"settled_match", p.settled_match}};
-}
-
-void ReadRecord(const nlohmann::json& j, PreparedSpecimen& p) {
-  p.lifts.clear();
-  for (const nlohmann::json& l : j.at("lifts")) {
-    LiftRecord r;
-    r.index = l.at("index");
-    r.spheres = l.at("spheres");
-    r.bottom = l.at("bottom");
-    r.top = l.at("top");
-    r.porosity = l.at("porosity");
-    r.simulated_time = l.at("simulated_time");
-    p.lifts.push_back(r);
-  }
-  p.surface_height = j.at("surface_height");
-  p.layer_porosity = j.at("layer_porosity");
-  p.geogrid_height = j.at("geogrid_height");
-  p.geogrid_spheres = j.at("geogrid_spheres");
-  p.geogrid_bonds = j.at("geogrid_bonds");
-  p.geogrid_inertia_scale = j.at("geogrid_inertia_scale");
-  p.surcharge = j.at("surcharge");
-  const nlohmann::json& q = j.at("surcharge_orientation");
-  p.surcharge_orientation = Quat{q.at(0), q.at(1), q.at(2), q.at(3)};
-  p.simulated_time = j.at("simulated_time");
-  p.prepared_wall_seconds = j.at("wall_seconds");
-  // Absent from the records of specimens (and lower lifts) cached before they were kept.
-  p.porosity_before_compaction = j.value("porosity_before_compaction", 0.0);
-  p.porosity_after_compaction = j.value("porosity_after_compaction", 0.0);
-  p.compaction_time = j.value("compaction_time", 0.0);
-  p.compaction_end = j.value("compaction_end", std::string());
-  p.compaction_tries = j.value("compaction_tries", 1);
-  p.settled_match = j.value("settled_match", std::string());
-}
-
 void SaveCached(const World& world, const nlohmann::json& record, const std::string& stem) {
   SaveSpecimenFile(stem + ".h5", world, record);
 }
@@ -375,90 +255,6 @@ bool LoadCached(const std::string& stem, World* world, nlohmann::json* record) {
 }
 
 }  // namespace
-
-double SpecimenSpec::Dmax() const { return sieve ? sieve->sizes.back() : mixture.CoarseDiameter(); }
-
-double SpecimenSpec::BoxX() const { return periods_x * mixture.rib_length; }
-double SpecimenSpec::BoxY() const { return periods_y * mixture.rib_length * std::sqrt(3.0); }
-
-void SpecimenSpec::Validate(const std::string& path) const {
-  auto fail = [&](const std::string& field, double value, const std::string& rule) {
-    throw InputError(path + "/" + field, FormatNumber(value), rule);
-  };
-  if (sieve) {
-    gradation::Validate(*sieve, path + "/sieve");
-  } else {
-    gradation::Validate(mixture, path);
-  }
-  if (!(layer_thickness > 0.0)) fail("layer_thickness", layer_thickness, "must be > 0 [m]");
-  if (!(target_porosity > 0.2 && target_porosity < 0.7)) {
-    fail("target_porosity", target_porosity, "must be in (0.2, 0.7)");
-  }
-  if (!(porosity_tolerance >= 0.0 && porosity_tolerance < 0.2)) {
-    fail("porosity_tolerance", porosity_tolerance, "must be in [0, 0.2)");
-  }
-  if (!(compaction_porosity == 0.0 || (compaction_porosity > 0.2 && compaction_porosity < 0.7))) {
-    fail("compaction_porosity", compaction_porosity, "must be 0 (none) or in (0.2, 0.7)");
-  }
-  if (!(compaction_stop_porosity == 0.0 ||
-        (compaction_stop_porosity > 0.2 && compaction_stop_porosity < 0.7))) {
-    fail("compaction_stop_porosity", compaction_stop_porosity, "must be 0 (none) or in (0.2, 0.7)");
-  }
-  if (!(settled_porosity_target == 0.0 ||
-        (settled_porosity_target > 0.2 && settled_porosity_target < 0.7))) {
-    fail("settled_porosity_target", settled_porosity_target, "must be 0 (none) or in (0.2, 0.7)");
-  }
-  if (settled_porosity_target > 0.0 && (!compact_to_refusal || compaction_porosity > 0.0)) {
-    fail("settled_porosity_target", settled_porosity_target,
-         "needs compact_to_refusal = true and compaction_porosity = 0");
-  }
-  if (!(settled_porosity_tolerance > 0.0 && settled_porosity_tolerance < 0.05)) {
-    fail("settled_porosity_tolerance", settled_porosity_tolerance, "must be in (0, 0.05)");
-  }
-  if (settled_porosity_tries < 1 || settled_porosity_tries > 20) {
-    fail("settled_porosity_tries", settled_porosity_tries, "must be in [1, 20]");
-  }
-  if (!(refusal_porosity_change > 0.0 && refusal_porosity_change < 0.1)) {
-    fail("refusal_porosity_change", refusal_porosity_change, "must be in (0, 0.1)");
-  }
-  if (!(refusal_window > 0.0 && refusal_window <= max_compaction_time)) {
-    fail("refusal_window", refusal_window,
-         fmt::format("must be > 0 and at most max_compaction_time ({:.4g} s) [s]",
-                     max_compaction_time));
-  }
-  if (periods_x < 1) fail("periods_x", periods_x, "must be >= 1");
-  if (periods_y < 1) fail("periods_y", periods_y, "must be >= 1");
-  if (lifts < 1 || lifts > 20) fail("lifts", lifts, "must be in [1, 20]");
-  if (geogrid_lift < 1 || geogrid_lift >= lifts) {
-    fail("geogrid_lift", geogrid_lift, fmt::format("must be in [1, lifts - 1 = {}]", lifts - 1));
-  }
-  const double dmax = Dmax();
-  if (dmax > layer_thickness / lifts) {
-    fail(sieve ? "sieve/sizes" : "dmax_over_rib", sieve ? dmax : mixture.dmax_over_rib,
-         fmt::format("gives Dmax = {:.4g} m, larger than one lift ({:.4g} m = layer_thickness / "
-                     "lifts)",
-                     dmax, layer_thickness / lifts));
-  }
-  if (dmax > 0.5 * std::min(BoxX(), BoxY())) {
-    fail(sieve ? "sieve/sizes" : "dmax_over_rib", sieve ? dmax : mixture.dmax_over_rib,
-         fmt::format("gives Dmax = {:.4g} m, more than half the box's smaller side ({:.4g} m)", dmax,
-                     std::min(BoxX(), BoxY())));
-  }
-  if (!(geogrid_inertia_scale >= 0.0)) {
-    fail("geogrid_inertia_scale", geogrid_inertia_scale, "must be >= 0 (0: automatic)");
-  }
-  if (!(preparation_damping >= 0.0 && preparation_damping < 1.0)) {
-    fail("preparation_damping", preparation_damping, "must be in [0, 1)");
-  }
-  if (!(pour_solid_fraction > 0.01 && pour_solid_fraction <= 0.35)) {
-    fail("pour_solid_fraction", pour_solid_fraction, "must be in (0.01, 0.35]");
-  }
-  if (!(surcharge_pressure >= 0.0)) fail("surcharge_pressure", surcharge_pressure, "must be >= 0 [Pa]");
-  if (!(settle_speed > 0.0)) fail("settle_speed", settle_speed, "must be > 0 [m/s]");
-  if (!(max_settle_time > 0.0)) fail("max_settle_time", max_settle_time, "must be > 0 [s]");
-  if (!(max_compaction_time > 0.0)) fail("max_compaction_time", max_compaction_time, "must be > 0 [s]");
-  if (threads < 0) fail("threads", threads, "must be >= 0");
-}
 
 PreparedSpecimen PrepareSpecimen(const SpecimenSpec& spec, std::uint64_t seed,
                                  const std::string& cache_dir,
@@ -488,15 +284,15 @@ PreparedSpecimen PrepareSpecimen(const SpecimenSpec& spec, std::uint64_t seed,
   std::string base_stem, prepared_stem;
   if (!cache_dir.empty()) {
     std::filesystem::create_directories(cache_dir);
-    base_stem = cache_dir + "/" + Sha256Hex(BaseKey(spec, seed)).substr(0, 24) + "-base";
-    prepared_stem = cache_dir + "/" + Sha256Hex(PreparedKey(spec, seed)).substr(0, 24) +
+    base_stem = cache_dir + "/" + Sha256Hex(SpecimenBaseKey(spec, seed)).substr(0, 24) + "-base";
+    prepared_stem = cache_dir + "/" + Sha256Hex(PreparedSpecimenKey(spec, seed)).substr(0, 24) +
                     (spec.stabilized ? "-stabilized" : "-unstabilized");
   }
   PreparedSpecimen out(World(WorldOptions{}, Domain{}));
   out.counts = counts;
   nlohmann::json record;
   if (!prepared_stem.empty() && LoadCached(prepared_stem, &out.world, &record)) {
-    ReadRecord(record, out);
+    ReadSpecimenRecord(record, out);
     out.counts = counts;
     out.from_cache = true;
     out.snapshot_path = prepared_stem + ".h5";
@@ -520,7 +316,7 @@ PreparedSpecimen PrepareSpecimen(const SpecimenSpec& spec, std::uint64_t seed,
   World& world = out.world;
   double base_wall_from_cache = 0.0;  // preparation time of lifts loaded from the cache
   if (!base_stem.empty() && LoadCached(base_stem, &world, &record)) {
-    ReadRecord(record, out);
+    ReadSpecimenRecord(record, out);
     base_wall_from_cache = out.prepared_wall_seconds;
     world.SetThreads(spec.threads);
   } else {
@@ -559,7 +355,7 @@ PreparedSpecimen PrepareSpecimen(const SpecimenSpec& spec, std::uint64_t seed,
     }
     out.simulated_time = world.time();
     out.prepared_wall_seconds = Elapsed(start);
-    if (!base_stem.empty()) SaveCached(world, RecordJson(out), base_stem);
+    if (!base_stem.empty()) SaveCached(world, SpecimenRecordJson(out), base_stem);
   }
 
   // The geogrid, just above the highest particle, dropped by gravity.
@@ -724,7 +520,7 @@ PreparedSpecimen PrepareSpecimen(const SpecimenSpec& spec, std::uint64_t seed,
   out.wall_seconds = Elapsed(start);
   out.prepared_wall_seconds = base_wall_from_cache + out.wall_seconds;
   if (!prepared_stem.empty()) {
-    SaveCached(world, RecordJson(out), prepared_stem);
+    SaveCached(world, SpecimenRecordJson(out), prepared_stem);
     out.snapshot_path = prepared_stem + ".h5";
   }
   return out;
