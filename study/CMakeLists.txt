@@ -34,6 +34,7 @@ add_library(interlock_study
   virtual_tests/compression_test.cc
   virtual_tests/clump_scene.cc
   virtual_tests/repose_test.cc
+  virtual_tests/cyclic_plate_options.cc
   virtual_tests/cyclic_plate_test.cc
   cyclic/layer_metrics.cc
   cyclic/compaction_monitor.cc
