@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <omp.h>
+
 #include <cmath>
 
 namespace interlock::cyclic {
@@ -19,6 +21,14 @@ std::string SieveKey(const SpecimenSpec& s) {
   return key;
 }
 
+// The thread count the preparation runs on (0: all of OpenMP's), which sets the order of its
+// force sums and so its bits. Appended only when it is not 1, so that the keys of specimens
+// prepared on one thread (every study's runs) stay what they were before it was keyed.
+std::string ThreadsKey(const SpecimenSpec& s) {
+  const int threads = s.threads > 0 ? s.threads : omp_get_max_threads();
+  return threads == 1 ? std::string() : fmt::format("|threads {}", threads);
+}
+
 }  // namespace
 
 std::string SpecimenBaseKey(const SpecimenSpec& s, std::uint64_t seed) {
@@ -31,7 +41,7 @@ std::string SpecimenBaseKey(const SpecimenSpec& s, std::uint64_t seed) {
       Hex(a.shear_stiffness), Hex(a.friction), Hex(a.normal_damping), Hex(s.subgrade_stiffness),
       Hex(s.subgrade_friction), Hex(s.preparation_friction), Hex(s.preparation_damping),
       Hex(s.pour_solid_fraction), Hex(s.surcharge_pressure), Hex(s.settle_speed),
-      Hex(s.max_settle_time), Hex(s.time_step_safety), seed) + SieveKey(s);
+      Hex(s.max_settle_time), Hex(s.time_step_safety), seed) + SieveKey(s) + ThreadsKey(s);
 }
 
 std::string PreparedSpecimenKey(const SpecimenSpec& s, std::uint64_t seed) {

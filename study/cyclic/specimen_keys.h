@@ -16,7 +16,8 @@
 
 namespace interlock::cyclic {
 
-// Everything the lower lifts depend on (they are shared by a stabilized specimen and its twin).
+// Everything the lower lifts depend on (they are shared by a stabilized specimen and its twin),
+// the preparation's thread count included.
 std::string SpecimenBaseKey(const SpecimenSpec& s, std::uint64_t seed);
 
 // ... and the rest of the preparation (the geogrid, when there is one): the prepared specimen.

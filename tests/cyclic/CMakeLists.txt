@@ -8,8 +8,10 @@ add_executable(cyclic_tests
   cyclic_plate_check_test.cc
   cyclic_plate_estimate_test.cc
   giroud_han_test.cc
+  specimen_keys_test.cc
 )
 target_link_libraries(cyclic_tests PRIVATE interlock_study GTest::gtest_main)
+target_compile_definitions(cyclic_tests PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(cyclic_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(cyclic_long_tests
