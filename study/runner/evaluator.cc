@@ -29,7 +29,7 @@ std::uint64_t Mix(std::uint64_t x) {
 Evaluator::Evaluator(const StudySpec& spec, TaskRunner& runner, ResultStore& store,
                      std::string metric, bool maximize, Progress& progress)
     : spec_(spec), runner_(runner), store_(store), metric_(std::move(metric)),
-      maximize_(maximize), progress_(progress) {}
+      maximize_(maximize), progress_(progress), test_(MakeVirtualTest(spec.test.name)) {}
 
 std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector<double>>& points,
                                                    const std::vector<std::string>& phases) {
@@ -143,6 +143,7 @@ std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector
   };
   // Records whose replicates all came from the store.
   while (stored_count < pending.size() && awaiting[stored_count] == 0) store_record(stored_count++);
+  OrderLongestFirst(tasks, slot_of_task);
   const auto start = std::chrono::steady_clock::now();
   runner_.Run(tasks, on_done);
   const double batch_seconds =
@@ -152,6 +153,34 @@ std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector
   for (const auto& [slot, k] : repeats) indices[slot] = pending_index[k];
   if (pending.empty()) progress_.Update(offset_ + finished(), BestText());
   return indices;
+}
+
+void Evaluator::OrderLongestFirst(std::vector<ReplicateTask>& tasks,
+                                  std::vector<std::pair<std::size_t, std::size_t>>& slot_of_task) const {
+  if (!test_ || tasks.size() < 2) return;
+  std::vector<double> cost(tasks.size(), 0.0);
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    // The replicates of one point share their parameters, and so their estimate.
+    if (k > 0 && slot_of_task[k].first == slot_of_task[k - 1].first) {
+      cost[k] = cost[k - 1];
+      continue;
+    }
+    const std::map<std::string, double> estimate = test_->Estimate(tasks[k].parameters);
+    const auto it = estimate.find("estimated_cost");
+    if (it != estimate.end() && std::isfinite(it->second)) cost[k] = it->second;
+  }
+  std::vector<std::size_t> order(tasks.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+  std::vector<ReplicateTask> sorted_tasks;
+  std::vector<std::pair<std::size_t, std::size_t>> sorted_slots;
+  for (std::size_t k : order) {
+    sorted_tasks.push_back(std::move(tasks[k]));
+    sorted_slots.push_back(slot_of_task[k]);
+  }
+  tasks = std::move(sorted_tasks);
+  slot_of_task = std::move(sorted_slots);
 }
 
 const EvaluationRecord& Evaluator::Evaluate(const std::vector<double>& point, const std::string& phase) {

@@ -9,6 +9,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <utility>
 #include <set>
 #include <string>
 #include <vector>
@@ -17,6 +19,7 @@
 #include "study/runner/progress.h"
 #include "study/runner/task_runner.h"
 #include "study/store/result_store.h"
+#include "study/virtual_tests/virtual_test.h"
 
 namespace interlock {
 
@@ -96,6 +99,13 @@ class Evaluator {
 
  private:
   void Consider(const EvaluationRecord& r);
+  // Puts a batch's runs in the order they should start: the longest first, by the test's
+  // `estimated_cost` (VirtualTest::Estimate; a stable order where it gives none), so that the
+  // batch ends on its short runs and the jobs or ranks finish together (the longest-processing-
+  // time rule). Outcomes are matched to their records through `slot_of_task`, reordered with
+  // the tasks, so the results do not depend on the order.
+  void OrderLongestFirst(std::vector<ReplicateTask>& tasks,
+                         std::vector<std::pair<std::size_t, std::size_t>>& slot_of_task) const;
 
   const StudySpec& spec_;
   TaskRunner& runner_;
@@ -103,6 +113,7 @@ class Evaluator {
   std::string metric_;
   bool maximize_;
   Progress& progress_;
+  std::unique_ptr<VirtualTest> test_;  // for its estimates; null for an unknown test name
   std::function<double(const EvaluationRecord&)> score_;
   std::function<bool(const EvaluationRecord&)> feasible_;
   std::function<std::string(const std::vector<double>&)> prerun_;

@@ -106,7 +106,8 @@ std::vector<ConfigIssue> AnalyticTest::Check(const nlohmann::json& p,
 }
 
 std::map<std::string, double> AnalyticTest::Estimate(const nlohmann::json& p) const {
-  return {{"x_norm_estimate", std::sqrt(SphereFunction(Coordinates(p)))}};
+  return {{"x_norm_estimate", std::sqrt(SphereFunction(Coordinates(p)))},
+          {"estimated_cost", p.value("delay_s", 0.0)}};
 }
 
 TestOutcome AnalyticTest::Run(const nlohmann::json& p, std::uint64_t seed) const {

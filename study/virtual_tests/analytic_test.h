@@ -7,7 +7,8 @@
 //              run in tests of interruption and resume). Metric "value" = f(x) + noise_std·z(seed), z standard normal
 // drawn from the seed alone, so that replicate k carries the same noise at every design point
 // (common random numbers). Also "x_norm" (|x|), for constraints. Estimate (before running):
-// "x_norm_estimate", the same |x|, for pre-run constraints (the way a particle budget works).
+// "x_norm_estimate", the same |x|, for pre-run constraints (the way a particle budget works),
+// and "estimated_cost", the run's delay_s (what orders a batch's runs, longest first).
 #pragma once
 
 #include "study/virtual_tests/virtual_test.h"
@@ -21,7 +22,9 @@ class AnalyticTest : public VirtualTest {
                                  const std::string& pointer) const override;
   std::vector<std::string> Metrics() const override { return {"value", "x_norm"}; }
   TestOutcome Run(const nlohmann::json& parameters, std::uint64_t seed) const override;
-  std::vector<std::string> Estimates() const override { return {"x_norm_estimate"}; }
+  std::vector<std::string> Estimates() const override {
+    return {"x_norm_estimate", "estimated_cost"};
+  }
   std::map<std::string, double> Estimate(const nlohmann::json& parameters) const override;
 };
 

@@ -19,6 +19,7 @@
 #include "tests/runner/runner_test_util.h"
 #include "study/runner/study_runner.h"
 #include "study/runner/task_runner.h"
+#include "study/virtual_tests/virtual_test.h"
 
 namespace interlock {
 namespace {
@@ -311,6 +312,70 @@ TEST(OptimizeStages, FinishedEvaluationsOfABatchAreStoredBeforeTheBatchEnds) {
   const StudyOutcome out = RunText(text, dir, OpenMode::kResume);
   EXPECT_EQ(out.reused, 2);
   EXPECT_EQ(out.computed, 7);
+  std::filesystem::remove_all(dir);
+}
+
+// A task runner that runs a batch here, one task at a time, and keeps the order it was given.
+class RecordingRunner : public TaskRunner {
+ public:
+  std::vector<TestOutcome> Run(const std::vector<ReplicateTask>& tasks,
+                               const OutcomeCallback& on_done) override {
+    for (const ReplicateTask& t : tasks) given_.push_back(t);
+    return LocalTaskRunner(1).Run(tasks, on_done);
+  }
+  int workers() const override { return 1; }
+  const std::vector<ReplicateTask>& given() const { return given_; }
+
+ private:
+  std::vector<ReplicateTask> given_;
+};
+
+TEST(OptimizeStages, ABatchStartsItsLongestRunsFirstAndStoresEachWhereItBelongs) {
+  // A grid whose points last 0, 10 or 20 ms (delay_s, which the analytic test also gives as its
+  // estimated_cost) at three x0 each, two replicates each with noise, so that a value tells
+  // which point and which replicate it came from.
+  const std::string dir = TempDir("longest-first");
+  const std::string text = R"({
+    "name": "longest-first", "kind": "sweep",
+    "test": {"name": "analytic", "parameters": {"function": "sphere", "noise_std": 0.5}},
+    "design": {"variables": [{"name": "x0", "lower": -1.0, "upper": 1.0},
+                             {"name": "delay_s", "lower": 0.0, "upper": 0.02}]},
+    "sweep": {"method": "grid", "levels": 3},
+    "replicates": {"count": 2, "base_seed": 3}})";
+  RecordingRunner runner;
+  RunnerOptions o;
+  o.out_dir = dir;
+  o.quiet = true;
+  o.task_runner = &runner;
+  RunStudy(Parse(text), text, o);
+  // Longest first; among equal costs, the sweep's own order (points, then replicates).
+  ASSERT_EQ(runner.given().size(), 18u);
+  for (std::size_t k = 1; k < runner.given().size(); ++k) {
+    const ReplicateTask& before = runner.given()[k - 1];
+    const ReplicateTask& task = runner.given()[k];
+    const double d0 = before.parameters.at("delay_s"), d1 = task.parameters.at("delay_s");
+    EXPECT_GE(d0, d1) << "task " << k;
+    if (d0 == d1) {
+      const double x0 = before.parameters.at("x0"), x1 = task.parameters.at("x0");
+      EXPECT_TRUE(x0 < x1 || (x0 == x1 && before.seed < task.seed)) << "task " << k;
+    }
+  }
+  EXPECT_EQ(runner.given().front().parameters.at("delay_s"), 0.02);
+  // The store keeps the sweep's order, and each record its own point's runs: the values the
+  // test gives at that point and seed, run directly.
+  const auto store = ResultStore::OpenReadOnly(dir);
+  const auto analytic = MakeVirtualTest("analytic");
+  ASSERT_EQ(store->evaluations().size(), 9u);
+  for (const EvaluationRecord& e : store->evaluations()) {
+    nlohmann::json p = {{"function", "sphere"}, {"noise_std", 0.5}, {"x0", e.point[0]},
+                        {"delay_s", 0.0}};
+    ASSERT_EQ(e.replicates.size(), 2u);
+    for (const ReplicateResult& rep : e.replicates) {
+      EXPECT_EQ(rep.value, analytic->Run(p, rep.seed).metrics.at("value"))
+          << "evaluation " << e.index << ", seed " << rep.seed;
+    }
+  }
+  EXPECT_EQ(store->evaluations()[0].point, (std::vector<double>{-1.0, 0.0}));
   std::filesystem::remove_all(dir);
 }
 
