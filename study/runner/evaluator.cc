@@ -23,7 +23,6 @@ std::uint64_t Mix(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-
 }  // namespace
 
 Evaluator::Evaluator(const StudySpec& spec, TaskRunner& runner, ResultStore& store,
@@ -215,7 +214,6 @@ EvaluationRecord Evaluator::Prepare(const std::vector<double>& point, const std:
   }
   return record;
 }
-
 
 double Evaluator::MinimizedValue(const EvaluationRecord& r) const {
   if (r.status != EvaluationStatus::kOk) return kFailedPenalty;

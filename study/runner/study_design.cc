@@ -27,7 +27,6 @@ opt::DesignSpace ToDesignSpace(const StudySpec& spec) {
   return space;
 }
 
-
 std::vector<double> StartPoint(const StudySpec& spec) {
   std::vector<double> x;
   for (const VariableSpec& v : spec.design.variables) {
