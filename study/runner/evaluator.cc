@@ -27,8 +27,13 @@ std::uint64_t Mix(std::uint64_t x) {
 
 Evaluator::Evaluator(const StudySpec& spec, TaskRunner& runner, ResultStore& store,
                      std::string metric, bool maximize, Progress& progress)
-    : spec_(spec), runner_(runner), store_(store), metric_(std::move(metric)),
-      maximize_(maximize), progress_(progress), test_(MakeVirtualTest(spec.test.name)) {}
+    : spec_(spec),
+      runner_(runner),
+      store_(store),
+      metric_(std::move(metric)),
+      maximize_(maximize),
+      progress_(progress),
+      test_(MakeVirtualTest(spec.test.name)) {}
 
 std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector<double>>& points,
                                                    const std::vector<std::string>& phases) {
@@ -39,7 +44,7 @@ std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector
   std::vector<std::size_t> awaiting;      // their replicates still running
   std::vector<double> earlier_wall;       // wall time of their replicates taken from the store
   std::vector<ReplicateTask> tasks;
-  std::map<std::string, std::size_t> pending_by_key;  // a point repeated within the batch
+  std::map<std::string, std::size_t> pending_by_key;         // a point repeated within the batch
   std::vector<std::pair<std::size_t, std::size_t>> repeats;  // (slot, pending index)
   std::vector<std::pair<std::size_t, std::size_t>> slot_of_task;  // (pending index, replicate)
   for (std::size_t p = 0; p < points.size(); ++p) {
@@ -138,7 +143,8 @@ std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector
     if (rep.status == EvaluationStatus::kOk) rep.value = it->second;
     --awaiting[k];
     if (awaiting[k] > 0 || k != stored_count) store_.AppendReplicate({pending_key[k], r, rep});
-    while (stored_count < pending.size() && awaiting[stored_count] == 0) store_record(stored_count++);
+    while (stored_count < pending.size() && awaiting[stored_count] == 0)
+      store_record(stored_count++);
   };
   // Records whose replicates all came from the store.
   while (stored_count < pending.size() && awaiting[stored_count] == 0) store_record(stored_count++);
@@ -154,8 +160,9 @@ std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector
   return indices;
 }
 
-void Evaluator::OrderLongestFirst(std::vector<ReplicateTask>& tasks,
-                                  std::vector<std::pair<std::size_t, std::size_t>>& slot_of_task) const {
+void Evaluator::OrderLongestFirst(
+    std::vector<ReplicateTask>& tasks,
+    std::vector<std::pair<std::size_t, std::size_t>>& slot_of_task) const {
   if (!test_ || tasks.size() < 2) return;
   std::vector<double> cost(tasks.size(), 0.0);
   for (std::size_t k = 0; k < tasks.size(); ++k) {
@@ -182,12 +189,14 @@ void Evaluator::OrderLongestFirst(std::vector<ReplicateTask>& tasks,
   slot_of_task = std::move(sorted_slots);
 }
 
-const EvaluationRecord& Evaluator::Evaluate(const std::vector<double>& point, const std::string& phase) {
+const EvaluationRecord& Evaluator::Evaluate(const std::vector<double>& point,
+                                            const std::string& phase) {
   const std::int64_t index = EvaluateBatch({point}, phase).front();
   return store_.evaluations().at(static_cast<std::size_t>(index));
 }
 
-EvaluationRecord Evaluator::Prepare(const std::vector<double>& point, const std::string& phase) const {
+EvaluationRecord Evaluator::Prepare(const std::vector<double>& point,
+                                    const std::string& phase) const {
   EvaluationRecord record;
   record.phase = phase;
   record.point = point;

@@ -10,9 +10,9 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <utility>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "study/config/study_spec.h"
@@ -72,7 +72,9 @@ class Evaluator {
   static double MetricMean(const EvaluationRecord& r, const std::string& metric);
 
   // Used by the calibrate kind: the best is the one closest to the target.
-  void set_score(std::function<double(const EvaluationRecord&)> score) { score_ = std::move(score); }
+  void set_score(std::function<double(const EvaluationRecord&)> score) {
+    score_ = std::move(score);
+  }
   // Only evaluations for which `feasible` holds can be the best.
   void set_feasible(std::function<bool(const EvaluationRecord&)> feasible) {
     feasible_ = std::move(feasible);
@@ -82,7 +84,8 @@ class Evaluator {
   // The best evaluation so far, or nullptr. (An index, not a pointer: the store's records may
   // move as it grows.)
   const EvaluationRecord* best() const {
-    return best_index_ < 0 ? nullptr : &store_.evaluations().at(static_cast<std::size_t>(best_index_));
+    return best_index_ < 0 ? nullptr
+                           : &store_.evaluations().at(static_cast<std::size_t>(best_index_));
   }
   std::int64_t used() const { return used_; }
   // Evaluations finished: stored in this session or found in the store. (used_ counts a batch's

@@ -42,7 +42,9 @@ PrerunConstraints::PrerunConstraints(const StudySpec& spec, const VirtualTest& t
   }
 }
 
-bool PrerunConstraints::Covers(std::size_t constraint) const { return Contains(which_, constraint); }
+bool PrerunConstraints::Covers(std::size_t constraint) const {
+  return Contains(which_, constraint);
+}
 
 double PrerunConstraints::RelativeViolation(std::size_t constraint,
                                             const std::vector<double>& x) const {
@@ -62,8 +64,8 @@ std::string PrerunConstraints::Why(const std::vector<double>& x, double* worst) 
     const double value = Lookup(estimate, spec.metric);
     const double v = Violation(spec, value);
     if (!(v <= 0.0)) {
-      why += fmt::format("{}{} = {:.6g} breaks /search/constraints/{} ({})", why.empty() ? "" : "; ",
-                         spec.metric, value, c, Bounds(spec));
+      why += fmt::format("{}{} = {:.6g} breaks /search/constraints/{} ({})",
+                         why.empty() ? "" : "; ", spec.metric, value, c, Bounds(spec));
       largest = std::max(largest, std::isnan(v) ? 1.0 : v);
     }
   }
@@ -115,7 +117,8 @@ opt::DesignPoints FeasibilitySample(const StudySpec& spec) {
       std::vector<double> corner;
       for (std::size_t i = 0; i < d; ++i) {
         const VariableSpec& v = spec.design.variables[i];
-        const double hi = v.kind == VariableKind::kCategorical ? double(v.choices.size()) - 1.0 : v.upper;
+        const double hi =
+            v.kind == VariableKind::kCategorical ? double(v.choices.size()) - 1.0 : v.upper;
         const double lo = v.kind == VariableKind::kCategorical ? 0.0 : v.lower;
         corner.push_back((mask >> i) & 1u ? hi : lo);
       }

@@ -21,7 +21,8 @@ opt::DesignSpace ToDesignSpace(const StudySpec& spec) {
     d.lower = v.lower;
     d.upper = v.upper;
     d.initial = v.initial;
-    for (const nlohmann::json& c : v.choices) d.choices.push_back(c.is_string() ? c.get<std::string>() : c.dump());
+    for (const nlohmann::json& c : v.choices)
+      d.choices.push_back(c.is_string() ? c.get<std::string>() : c.dump());
     space.variables.push_back(d);
   }
   return space;
@@ -30,8 +31,9 @@ opt::DesignSpace ToDesignSpace(const StudySpec& spec) {
 std::vector<double> StartPoint(const StudySpec& spec) {
   std::vector<double> x;
   for (const VariableSpec& v : spec.design.variables) {
-    x.push_back(v.initial ? *v.initial
-                          : (v.kind == VariableKind::kCategorical ? 0.0 : 0.5 * (v.lower + v.upper)));
+    x.push_back(v.initial
+                    ? *v.initial
+                    : (v.kind == VariableKind::kCategorical ? 0.0 : 0.5 * (v.lower + v.upper)));
   }
   return x;
 }
@@ -56,8 +58,12 @@ nlohmann::json ParametersAt(const StudySpec& spec, const std::vector<double>& po
     const VariableSpec& v = spec.design.variables[i];
     const nlohmann::json::json_pointer where(VariablePath(v));
     switch (v.kind) {
-      case VariableKind::kContinuous: document[where] = point[i]; break;
-      case VariableKind::kInteger: document[where] = std::llround(point[i]); break;
+      case VariableKind::kContinuous:
+        document[where] = point[i];
+        break;
+      case VariableKind::kInteger:
+        document[where] = std::llround(point[i]);
+        break;
       case VariableKind::kCategorical:
         document[where] = v.choices.at(static_cast<std::size_t>(std::llround(point[i])));
         break;

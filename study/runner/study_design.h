@@ -3,10 +3,9 @@
 // into the test's parameters (what one evaluation runs).
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "optimizers/design_space.h"
 #include "optimizers/nlopt_search.h"

@@ -70,8 +70,9 @@ CyclicPlateOptions ReadCyclicPlateOptions(const nlohmann::json& p, const std::st
     if (ok) {
       for (const char* key : {"sizes", "percent_passing"}) {
         if (!t.contains(key) || !t.at(key).is_array()) {
-          if (issues) issues->push_back({where + "/" + key, t.value(key, nlohmann::json()).dump(),
-                                         "must be an array of numbers"});
+          if (issues)
+            issues->push_back({where + "/" + key, t.value(key, nlohmann::json()).dump(),
+                               "must be an array of numbers"});
           ok = false;
           continue;
         }
@@ -80,20 +81,24 @@ CyclicPlateOptions ReadCyclicPlateOptions(const nlohmann::json& p, const std::st
             if (issues) issues->push_back({where + "/" + key, v.dump(), "must hold numbers"});
             ok = false;
           } else {
-            (std::string(key) == "sizes" ? table.sizes : table.percent_passing).push_back(v.get<double>());
+            (std::string(key) == "sizes" ? table.sizes : table.percent_passing)
+                .push_back(v.get<double>());
           }
         }
       }
       for (const auto& [key, value] : t.items()) {
         if (key != "sizes" && key != "percent_passing" && issues) {
-          issues->push_back({where + "/" + key, value.dump(), "unknown key (allowed: sizes, percent_passing)"});
+          issues->push_back(
+              {where + "/" + key, value.dump(), "unknown key (allowed: sizes, percent_passing)"});
         }
       }
     } else if (issues) {
-      issues->push_back({where, t.dump(), "must be an object {\"sizes\": [...], \"percent_passing\": [...]}"});
+      issues->push_back(
+          {where, t.dump(), "must be an object {\"sizes\": [...], \"percent_passing\": [...]}"});
     }
     for (const char* key : {"dmax_over_rib", "size_ratio", "fines_mass_fraction"}) {
-      if (r.Has(key)) r.Issue(key, p.at(key).dump(), "give a sieve table or the binary mixture, not both");
+      if (r.Has(key))
+        r.Issue(key, p.at(key).dump(), "give a sieve table or the binary mixture, not both");
     }
     if (ok) s.sieve = table;
   }
@@ -103,7 +108,8 @@ CyclicPlateOptions ReadCyclicPlateOptions(const nlohmann::json& p, const std::st
   {
     const std::string mode = r.String("twin_compaction", "same_porosity");
     if (mode != "same_porosity" && mode != "same_effort") {
-      r.Issue("twin_compaction", "\"" + mode + "\"", "must be \"same_porosity\" or \"same_effort\"");
+      r.Issue("twin_compaction", "\"" + mode + "\"",
+              "must be \"same_porosity\" or \"same_effort\"");
     }
     o.twin_same_porosity = mode != "same_effort";
   }
@@ -181,7 +187,8 @@ CyclicPlateOptions ReadCyclicPlateOptions(const nlohmann::json& p, const std::st
   o.loading_inertia_scale = r.Number("geogrid_loading_inertia_scale", 0.0, 0.0, 1e9);
   o.aggregate_loading_inertia_scale =
       r.Number("aggregate_loading_inertia_scale", o.aggregate_loading_inertia_scale, 1.0, 1e6);
-  o.loading_time_step_safety = r.Number("loading_time_step_safety", o.loading_time_step_safety, 0.0, 1.0);
+  o.loading_time_step_safety =
+      r.Number("loading_time_step_safety", o.loading_time_step_safety, 0.0, 1.0);
   o.geogrid_inert_while_loading = r.Boolean("geogrid_inert_while_loading", false);
   if (o.geogrid_inert_while_loading && !s.stabilized) {
     r.Issue("geogrid_inert_while_loading", "true", "needs stabilized = true (there is no geogrid)");
@@ -208,7 +215,8 @@ CyclicPlateOptions ReadCyclicPlateOptions(const nlohmann::json& p, const std::st
     if (where == "layer/length_x") where = pointer + "/periods_x";
     if (where == "layer/length_y") where = pointer + "/periods_y";
     if (where.rfind("gradation", 0) == 0 && where.size() == 9) where = pointer;
-    if (where.rfind(pointer + "/sieve", 0) != 0 && where.rfind("/", 0) != 0) where = pointer + "/" + where;
+    if (where.rfind(pointer + "/sieve", 0) != 0 && where.rfind("/", 0) != 0)
+      where = pointer + "/" + where;
     if (issues) issues->push_back({where, e.value(), e.rule()});
   };
   try {

@@ -3,10 +3,9 @@
 // themselves are documented in cyclic_plate_test.h.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "study/config/config_error.h"
 #include "study/cyclic/layer_specimen.h"
