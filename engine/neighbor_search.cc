@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace interlock {
 
@@ -131,8 +132,41 @@ void NeighborSearch::Bin(const std::vector<Vec3>& position, const Domain& domain
   }
 }
 
+namespace {
+
+// SpatialOrder's `group` rule: see neighbor_search.h.
+void KeepGroupsTogether(const std::vector<std::uint32_t>& group, std::size_t group_count,
+                        std::vector<std::uint32_t>& order) {
+  // Each body's key is its rank in `order`, or its group's first member's rank; a stable
+  // counting sort by key then moves every member up behind the first one, and leaves the
+  // relative order of everything else (and of the members) as it was.
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  const std::size_t n = order.size();
+  std::vector<std::uint32_t> first_rank(group_count, kNone);
+  std::vector<std::uint32_t> key(n);
+  std::vector<std::uint32_t> start(n + 1, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t g = group[order[k]];
+    std::uint32_t rank = static_cast<std::uint32_t>(k);
+    if (g < group_count) {
+      if (first_rank[g] == kNone) first_rank[g] = rank;
+      rank = first_rank[g];
+    }
+    key[k] = rank;
+    start[rank + 1]++;
+  }
+  for (std::size_t k = 1; k <= n; ++k) start[k] += start[k - 1];
+  std::vector<std::uint32_t> grouped(n);
+  for (std::size_t k = 0; k < n; ++k) grouped[start[key[k]]++] = order[k];
+  order.swap(grouped);
+}
+
+}  // namespace
+
 std::vector<std::uint32_t> NeighborSearch::SpatialOrder(const std::vector<Vec3>& position,
-                                                        const Domain& domain) {
+                                                        const Domain& domain,
+                                                        const std::vector<std::uint32_t>* group,
+                                                        std::size_t group_count) {
   Bin(position, domain);
   // Slices first, then level, then cell. The slices are the coarsest grid's rows along y: a
   // horizontal axis, so that each slice holds a full-height column of every layer. Ordering by
@@ -161,6 +195,7 @@ std::vector<std::uint32_t> NeighborSearch::SpatialOrder(const std::vector<Vec3>&
   for (const Level& level : levels_) {
     for (const std::uint32_t i : level.items) order[slice_start[slice_of[i]]++] = i;
   }
+  if (group != nullptr && group_count > 0) KeepGroupsTogether(*group, group_count, order);
   // level_of_ follows the bodies.
   std::vector<std::uint8_t> permuted(level_of_.size());
   for (std::size_t k = 0; k < order.size(); ++k) permuted[k] = level_of_[order[k]];

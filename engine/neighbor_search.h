@@ -35,9 +35,14 @@ class NeighborSearch {
   void Configure(const std::vector<double>& radius, const NeighborSearchOptions& options);
 
   // Bins the bodies (positions already wrapped) and returns the spatial order: slot k of the
-  // sorted arrays should hold current slot order[k].
+  // sorted arrays should hold current slot order[k]. With `group` (one entry per body, values
+  // below `group_count` naming a group, any other value none), the members of each group come
+  // together, in their spatial order, where the group's first member falls: a rigid clump's
+  // pebbles then share cache lines for the clump pass that gathers and moves them.
   std::vector<std::uint32_t> SpatialOrder(const std::vector<Vec3>& position,
-                                          const Domain& domain);
+                                          const Domain& domain,
+                                          const std::vector<std::uint32_t>* group = nullptr,
+                                          std::size_t group_count = 0);
 
   // Builds the pair list (no history) for the current positions (wrapped into the box).
   void BuildPairs(const std::vector<Vec3>& position, const std::vector<double>& radius,

@@ -23,7 +23,9 @@ void World::RebuildLists() {
 
   std::vector<std::uint32_t> new_slot_of_old(n);
   if (model_.options.spatial_sort && n > 1) {
-    const std::vector<std::uint32_t> order = search_.SpatialOrder(b.position, state_.domain);
+    // A clump's pebbles stay together (the clump pass reads and writes them as one).
+    const std::vector<std::uint32_t> order =
+        search_.SpatialOrder(b.position, state_.domain, &b.clump, state_.clumps.size());
     b.Permute(order);
     for (std::size_t k = 0; k < n; ++k) new_slot_of_old[order[k]] = static_cast<std::uint32_t>(k);
   } else {
