@@ -23,3 +23,13 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/result_store_test.cc AND TARGET interlock_
   target_link_libraries(store_tests PRIVATE interlock_store GTest::gtest_main)
   gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# Every shipped config, studies and suites alike, passes `interlock check`: the schema, the
+# study rules and each virtual test's own parameter checks (a template that is not connected,
+# an unknown parameter), so that no config in configs/ fails only when a user runs it.
+file(GLOB shipped_configs CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/configs/*.json ${PROJECT_SOURCE_DIR}/configs/examples/*.json)
+foreach(config IN LISTS shipped_configs)
+  file(RELATIVE_PATH config_name ${PROJECT_SOURCE_DIR}/configs ${config})
+  add_test(NAME shipped_config/${config_name} COMMAND interlock check ${config})
+endforeach()
