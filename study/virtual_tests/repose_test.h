@@ -39,9 +39,10 @@
 //                     "volume_equivalent" ("largest_dimension")
 //   mass_rule         "union" (overlaps counted once) or "sum_of_pebbles" (PFC) ("union")
 //   count             clumps poured (800: one to two minutes on one core for peralta-5, a heap
-//                     about 3 particle sizes high). Below about 1000 clumps the flank is short
-//                     and the angle comes out low (peralta-5, seed 1: 14° at 500, 23° at 800,
-//                     26.5° at 1000): measure with 1000 or more
+//                     about 3 particle sizes high). The angle rises with the heap: spheres
+//                     level off by 2000 (22.5°, 25.3°, 25.8° at 1000, 2000, 4000), elongated
+//                     clumps still rise at 4000 (peralta-3: 28.9°, 33.6°, 36.4°): measure with
+//                     2000 or more and compare heaps of one size (docs/repose-test-log.md)
 //   density           [kg/m³] (2650)
 //   friction          clump–clump friction coefficient (0.7, the thesis's)
 //   floor_friction    clump–floor friction (fixed spheres and the plane beneath) (= friction)

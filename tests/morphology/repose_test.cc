@@ -1,7 +1,8 @@
 // The angle-of-repose virtual test (study/virtual_tests/repose_test.h), its heap-surface fit
 // (study/metrics/heap_surface.h) and the clump scene helpers (study/virtual_tests/clump_scene.h).
 // The DEM heaps here are small (a few hundred particles from a low hopper) so that the file runs
-// in well under a minute; the thesis comparison is configs/repose-peralta.json.
+// in well under a minute; the thesis comparison is configs/repose-peralta-2000*.json and
+// configs/repose-round-unit.json (docs/repose-test-log.md).
 #include "study/virtual_tests/repose_test.h"
 
 #include <gtest/gtest.h>
