@@ -13,8 +13,9 @@ namespace interlock::clumps {
 namespace {
 
 constexpr int kMaxMidPebbles = 8;
-constexpr double kSphereRadius = 0.01;         // m, the "sphere" built-in and the family's R
-constexpr double kLoadingPlateDiameter = 0.3;  // m, thesis §5.3
+constexpr double kRoundUnitAxialOffsetRatio = 0.6;  // builtin_templates.h, "peralta-round-N"
+constexpr double kSphereRadius = 0.01;              // m, the "sphere" built-in and the family's R
+constexpr double kLoadingPlateDiameter = 0.3;       // m, thesis §5.3
 // Ring spacing of the plates in pebble radii: below 2 so that neighbours overlap, small enough
 // that the underside stays flat to 1 - cos(asin(0.75)) = 34% of a radius between pebbles.
 constexpr double kPlateSpacingRatio = 1.5;
@@ -33,6 +34,10 @@ void RequirePositive(const char* field, double value) {
 }  // namespace
 
 void PeraltaFamilyOptions::Validate() const {
+  if (name_prefix.empty()) {
+    throw InputError("clump family name_prefix", "\"\"",
+                     "must not be empty (members are named \"<name_prefix>-N\")");
+  }
   RequirePositive("middle_radius", middle_radius);
   RequirePositive("axial_radius_ratio", axial_radius_ratio);
   RequirePositive("axial_offset_ratio", axial_offset_ratio);
@@ -52,6 +57,13 @@ void PeraltaFamilyOptions::Validate() const {
   }
 }
 
+PeraltaFamilyOptions RoundUnitFamily() {
+  PeraltaFamilyOptions options;
+  options.name_prefix = "peralta-round";
+  options.axial_offset_ratio = kRoundUnitAxialOffsetRatio;
+  return options;
+}
+
 ClumpTemplate PeraltaClump(int mid_pebbles, const PeraltaFamilyOptions& options) {
   if (mid_pebbles < 0 || mid_pebbles > kMaxMidPebbles) {
     throw InputError("clump family mid-section pebbles", std::to_string(mid_pebbles),
@@ -60,7 +72,7 @@ ClumpTemplate PeraltaClump(int mid_pebbles, const PeraltaFamilyOptions& options)
   options.Validate();
   const double r = options.middle_radius;
   ClumpTemplate t;
-  t.name = "peralta-" + std::to_string(3 + mid_pebbles);
+  t.name = options.name_prefix + "-" + std::to_string(3 + mid_pebbles);
   t.pebbles.push_back({{0.0, 0.0, 0.0}, r});
   const double axial = options.axial_offset_ratio * r;
   t.pebbles.push_back({{0.0, 0.0, axial}, options.axial_radius_ratio * r});
@@ -122,7 +134,9 @@ ClumpTemplate SurchargeClump(double diameter) {
 
 std::vector<std::string> BuiltinTemplateNames() {
   std::vector<std::string> names = {"sphere"};
-  for (int k = 0; k <= kMaxMidPebbles; ++k) names.push_back("peralta-" + std::to_string(3 + k));
+  for (const char* family : {"peralta-", "peralta-round-"}) {
+    for (int k = 0; k <= kMaxMidPebbles; ++k) names.push_back(family + std::to_string(3 + k));
+  }
   names.push_back("surcharge-66");
   names.push_back("loading-plate");
   return names;
@@ -132,6 +146,7 @@ ClumpTemplate BuiltinTemplate(const std::string& name) {
   if (name == "sphere") return ClumpTemplate{"sphere", {{{0.0, 0.0, 0.0}, kSphereRadius}}};
   for (int k = 0; k <= kMaxMidPebbles; ++k) {
     if (name == "peralta-" + std::to_string(3 + k)) return PeraltaClump(k);
+    if (name == "peralta-round-" + std::to_string(3 + k)) return PeraltaClump(k, RoundUnitFamily());
   }
   if (name == "surcharge-66") return SurchargeClump();
   if (name == "loading-plate") return LoadingPlate(kLoadingPlateDiameter);

@@ -24,6 +24,16 @@
 // 313° (3 pebbles) to 835° (11), and the 5- and 6-pebble clumps (458°, 527°) fall in the Georgia
 // quarries' band of 443–551° (thesis Table 3.2, whose numbers our copy of the text lacks;
 // the band is the issue's); a sphere gives 0°.
+//
+// "peralta-round-3" … "peralta-round-11" are the same family with a rounder main unit: the top
+// and bottom pebbles 0.6 R from the middle centre instead of 1.1 R (2.6 R long, FE 1.31 for 3
+// pebbles, 1.22 for 11; AI 112° to 761°, 7 and 8 pebbles in the Georgia band). The angle-of-repose
+// test is why both ship (docs/repose-test-log.md; README "Clumps and aggregate shape"): heaps of
+// the elongated family stand at 33–35° whatever the mid-section pebbles (its FE of 1.81 alone
+// sets the angle), while the thesis's angle rises from 26° (3 pebbles) to 36° (11), only 4°
+// above its spheres at 3 pebbles. The rounder family rises at every added pebble (27.6° to 32°
+// at 2000 clumps). Pick "peralta-round-N" to reproduce the thesis's heaps, "peralta-N" for a
+// more elongated stone.
 // The surcharge clump "consisting of sixty-six pebbles" (thesis §5.3, used to densify each
 // pair of lifts) and the 300 mm loading plate (§5.3, "an assembly of particles clumped
 // together to simulate a circular plate") are flat discs of pebbles; see PebbleDisc().
@@ -39,19 +49,24 @@ namespace interlock::clumps {
 // Proportions of the thesis's clump family (see the note above); ratios are to the middle
 // pebble's radius.
 struct PeraltaFamilyOptions {
-  double middle_radius = 0.01;      // m
-  double axial_radius_ratio = 0.7;  // top/bottom pebble radius / middle radius
-  double axial_offset_ratio = 1.1;  // their centres' distance from the middle centre / R
-  double mid_radius_ratio = 0.33;   // mid-section pebble radius / R
-  double mid_offset_ratio = 0.92;   // their centres' distance from the clump axis (z) / R
-  // Throws InputError naming the field unless every ratio is positive and finite and the
-  // pebbles overlap the middle pebble (offset < 1 + radius ratio).
+  std::string name_prefix = "peralta";  // members are named "<prefix>-<pebbles>"
+  double middle_radius = 0.01;          // m
+  double axial_radius_ratio = 0.7;      // top/bottom pebble radius / middle radius
+  double axial_offset_ratio = 1.1;      // their centres' distance from the middle centre / R
+  double mid_radius_ratio = 0.33;       // mid-section pebble radius / R
+  double mid_offset_ratio = 0.92;       // their centres' distance from the clump axis (z) / R
+  // Throws InputError naming the field unless the prefix is not empty, every ratio is positive
+  // and finite and the pebbles overlap the middle pebble (offset < 1 + radius ratio).
   void Validate() const;
 };
 
+// The rounder reading of the family, named "peralta-round-N": the defaults above with the top and
+// bottom pebbles 0.6 R from the middle centre (see the note above).
+PeraltaFamilyOptions RoundUnitFamily();
+
 // The thesis family member with `mid_pebbles` (0–8) mid-section pebbles: 3 + mid_pebbles
-// pebbles in all, named "peralta-N". The clump axis is z; the centre of the middle pebble is
-// the origin.
+// pebbles in all, named "<name_prefix>-N" ("peralta-N" by default). The clump axis is z; the
+// centre of the middle pebble is the origin.
 ClumpTemplate PeraltaClump(int mid_pebbles, const PeraltaFamilyOptions& options = {});
 
 // A flat disc of pebbles in the xy plane, centred on the origin: one centre pebble and rings
@@ -72,8 +87,8 @@ ClumpTemplate LoadingPlate(double diameter = 0.3, double pebble_radius = 0.01);
 // the loading plate's size; scale it to the periodic box it compacts.
 ClumpTemplate SurchargeClump(double diameter = 0.3);
 
-// "sphere" (one pebble of radius 0.01 m), "peralta-3" … "peralta-11", "surcharge-66",
-// "loading-plate", in that order.
+// "sphere" (one pebble of radius 0.01 m), "peralta-3" … "peralta-11", "peralta-round-3" …
+// "peralta-round-11", "surcharge-66", "loading-plate", in that order.
 std::vector<std::string> BuiltinTemplateNames();
 // Throws InputError("clump template", "\"name\"", "is not a built-in template (did you mean
 // 'peralta-11'?) ...") for an unknown name.

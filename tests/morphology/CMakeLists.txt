@@ -9,6 +9,8 @@ add_executable(morphology_tests
   template_match_test.cc
 )
 target_link_libraries(morphology_tests PRIVATE interlock_morphology GTest::gtest_main)
+# template_json_test.cc reads the templates of configs/repose-round-unit-*.json.
+target_compile_definitions(morphology_tests PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(morphology_tests DISCOVERY_TIMEOUT 60)
 
 # repose_tests: the angle-of-repose virtual test (study/virtual_tests/repose_test.h), its heap

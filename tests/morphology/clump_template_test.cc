@@ -125,18 +125,44 @@ TEST(ClumpTemplate, NonPositiveTargetSizeNamesTheTemplate) {
 
 TEST(BuiltinTemplates, ThesisFamilyCounts) {
   EXPECT_EQ(BuiltinTemplate("sphere").pebbles.size(), 1u);
-  for (int n = 3; n <= 11; ++n) {
-    const ClumpTemplate t = BuiltinTemplate("peralta-" + std::to_string(n));
-    EXPECT_EQ(t.pebbles.size(), static_cast<std::size_t>(n));
-    // Each member holds the previous one plus one mid-section pebble.
-    if (n > 3) {
-      const ClumpTemplate prev = BuiltinTemplate("peralta-" + std::to_string(n - 1));
-      for (std::size_t i = 0; i < prev.pebbles.size(); ++i) {
-        EXPECT_EQ(t.pebbles[i].position, prev.pebbles[i].position);
+  for (const std::string family : {"peralta-", "peralta-round-"}) {
+    for (int n = 3; n <= 11; ++n) {
+      SCOPED_TRACE(family + std::to_string(n));
+      const ClumpTemplate t = BuiltinTemplate(family + std::to_string(n));
+      EXPECT_EQ(t.name, family + std::to_string(n));
+      EXPECT_EQ(t.pebbles.size(), static_cast<std::size_t>(n));
+      // Each member holds the previous one plus one mid-section pebble.
+      if (n > 3) {
+        const ClumpTemplate prev = BuiltinTemplate(family + std::to_string(n - 1));
+        for (std::size_t i = 0; i < prev.pebbles.size(); ++i) {
+          EXPECT_EQ(t.pebbles[i].position, prev.pebbles[i].position);
+        }
       }
     }
   }
   EXPECT_EQ(BuiltinTemplate("surcharge-66").pebbles.size(), 66u);
+}
+
+// The rounder family (builtin_templates.h) moves only the top and bottom pebbles: 0.6 R from the
+// middle centre instead of 1.1 R, so the 3-pebble unit is 2.6 R long instead of 3.6 R.
+TEST(BuiltinTemplates, RoundFamilyMovesOnlyTheTopAndBottomPebbles) {
+  for (int n = 3; n <= 11; ++n) {
+    SCOPED_TRACE(n);
+    const ClumpTemplate round = BuiltinTemplate("peralta-round-" + std::to_string(n));
+    const ClumpTemplate elongated = BuiltinTemplate("peralta-" + std::to_string(n));
+    ASSERT_EQ(round.pebbles.size(), elongated.pebbles.size());
+    for (std::size_t i = 0; i < round.pebbles.size(); ++i) {
+      EXPECT_EQ(round.pebbles[i].radius, elongated.pebbles[i].radius);
+      if (i == 1 || i == 2) continue;
+      EXPECT_EQ(round.pebbles[i].position, elongated.pebbles[i].position);
+    }
+    EXPECT_DOUBLE_EQ(round.pebbles[1].position.z, 0.006);
+    EXPECT_DOUBLE_EQ(round.pebbles[2].position.z, -0.006);
+  }
+  EXPECT_NEAR(BuiltinTemplate("peralta-round-3").Bounds().Size().z, 0.026, 1e-15);
+  EXPECT_NEAR(BuiltinTemplate("peralta-3").Bounds().Size().z, 0.036, 1e-15);
+  EXPECT_EQ(RoundUnitFamily().name_prefix, "peralta-round");
+  EXPECT_NO_THROW(RoundUnitFamily().Validate());
 }
 
 TEST(BuiltinTemplates, PlatesReachTheirDiameter) {
@@ -160,6 +186,9 @@ TEST(BuiltinTemplates, BadPlateArgumentsAreErrors) {
   PeraltaFamilyOptions detached;
   detached.axial_offset_ratio = 1.8;  // top pebble (0.7 R) would float above the middle one
   EXPECT_EQ(ErrorOf([&] { PeraltaClump(0, detached); }).where(), "clump family axial_offset_ratio");
+  PeraltaFamilyOptions nameless;
+  nameless.name_prefix.clear();
+  EXPECT_EQ(ErrorOf([&] { PeraltaClump(0, nameless); }).where(), "clump family name_prefix");
 }
 
 TEST(BuiltinTemplates, UnknownNameSuggestsTheClosest) {

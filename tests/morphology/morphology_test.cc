@@ -21,9 +21,11 @@ std::vector<Pebble> Chain(int k, double r = 0.005) {
   return chain;
 }
 
-std::vector<std::string> Family() {
+// A sphere, then one built-in family's members from 3 to 11 pebbles ("peralta-", the elongated
+// main unit, or "peralta-round-").
+std::vector<std::string> Family(const std::string& prefix = "peralta-") {
   std::vector<std::string> names = {"sphere"};
-  for (int n = 3; n <= 11; ++n) names.push_back("peralta-" + std::to_string(n));
+  for (int n = 3; n <= 11; ++n) names.push_back(prefix + std::to_string(n));
   return names;
 }
 
@@ -54,15 +56,25 @@ TEST(Morphology, ChainHasItsAspectRatio) {
 }
 
 // Peralta (§3.3, Figure 3.15): adding mid-section pebbles raises the clump's AI. With our
-// proportions (builtin_templates.h) it rises at every added pebble.
+// proportions (builtin_templates.h) it rises at every added pebble, in both families.
 TEST(Morphology, AngularityGrowsWithMidSectionPebbles) {
-  double previous = -std::numeric_limits<double>::infinity();
-  for (const std::string& name : Family()) {
-    SCOPED_TRACE(name);
-    const double ai = Analyze(BuiltinTemplate(name).pebbles).angularity_index_deg;
-    EXPECT_GT(ai, previous + 20.0);
-    previous = ai;
+  for (const std::string prefix : {"peralta-", "peralta-round-"}) {
+    double previous = -std::numeric_limits<double>::infinity();
+    for (const std::string& name : Family(prefix)) {
+      SCOPED_TRACE(name);
+      const double ai = Analyze(BuiltinTemplate(name).pebbles).angularity_index_deg;
+      EXPECT_GT(ai, previous + 20.0);
+      previous = ai;
+    }
   }
+}
+
+// FE of the three-pebble units from their dimensions: the longest (front view, along z: 3.6 R
+// elongated, 2.6 R round) over the smallest perpendicular one (the middle pebble's 2 R), within
+// the 1% stated in morphology.h.
+TEST(Morphology, MainUnitsHaveTheirAspectRatio) {
+  EXPECT_NEAR(Analyze(BuiltinTemplate("peralta-3").pebbles).flat_elongated_ratio, 1.8, 0.018);
+  EXPECT_NEAR(Analyze(BuiltinTemplate("peralta-round-3").pebbles).flat_elongated_ratio, 1.3, 0.013);
 }
 
 TEST(Morphology, GeorgiaBandIsInsideTheFamilyRange) {
@@ -77,7 +89,9 @@ TEST(Morphology, GeorgiaBandIsInsideTheFamilyRange) {
 TEST(Morphology, StableUnderResolution) {
   MorphologyOptions fine;
   fine.silhouette.resolution = 400;
-  for (const std::string& name : Family()) {
+  std::vector<std::string> names = Family();
+  for (int n = 3; n <= 11; ++n) names.push_back("peralta-round-" + std::to_string(n));
+  for (const std::string& name : names) {
     SCOPED_TRACE(name);
     const std::vector<Pebble> pebbles = BuiltinTemplate(name).pebbles;
     const MorphologyReport coarse = Analyze(pebbles);

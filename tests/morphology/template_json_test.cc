@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <string>
+
 #include "engine/error.h"
+#include "study/clumps/builtin_templates.h"
 
 namespace interlock::clumps {
 namespace {
@@ -89,6 +93,30 @@ TEST(TemplateJson, StructureErrors) {
       {"name": "a", "pebbles": [{"position": [0, 0, 0], "radius": 2}]}]})");
   EXPECT_EQ(twice.where(), "templates[1].name");
   EXPECT_NE(twice.rule().find("repeats"), std::string::npos);
+}
+
+// configs/repose-round-unit-N.json poured the rounder family as inline templates before it was
+// built in (docs/repose-test-log.md); their positions were written to 1e-12 m. Those heaps stand
+// for "peralta-round-N" only while the two are the same clump.
+TEST(TemplateJson, RoundUnitConfigsHoldTheBuiltInRoundFamily) {
+  for (int n : {3, 5, 6, 9, 11}) {
+    const std::string path = std::string(INTERLOCK_SOURCE_DIR) + "/configs/repose-round-unit-" +
+                             std::to_string(n) + ".json";
+    SCOPED_TRACE(path);
+    std::ifstream file(path);
+    ASSERT_TRUE(file) << "cannot open " << path;
+    const json config = json::parse(file);
+    const std::vector<ClumpTemplate> inline_template =
+        ParseClumpTemplates(config.at("test").at("parameters").at("template"));
+    ASSERT_EQ(inline_template.size(), 1u);
+    const ClumpTemplate built_in = BuiltinTemplate("peralta-round-" + std::to_string(n));
+    ASSERT_EQ(inline_template[0].pebbles.size(), built_in.pebbles.size());
+    for (std::size_t i = 0; i < built_in.pebbles.size(); ++i) {
+      SCOPED_TRACE(i);
+      EXPECT_NEAR(inline_template[0].pebbles[i].radius, built_in.pebbles[i].radius, 1e-15);
+      EXPECT_LT(Norm(inline_template[0].pebbles[i].position - built_in.pebbles[i].position), 1e-12);
+    }
+  }
 }
 
 }  // namespace
