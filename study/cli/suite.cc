@@ -81,9 +81,7 @@ std::string SuiteTable(const SuiteSpec& suite, const std::vector<StudyRow>& rows
                            r.outcome.best_point[i]);
     }
     const bool calibrate = r.spec.kind == StudyKind::kCalibrate;
-    const std::string metric = calibrate ? r.spec.calibrate.metric
-                               : r.spec.objective ? r.spec.objective->metric
-                                                  : std::string("-");
+    const std::string metric = r.outcome.metric.empty() ? std::string("-") : r.outcome.metric;
     std::string target = "-", error = "-";
     if (calibrate) {
       target = fmt::format("{:.6g}", r.spec.calibrate.target);

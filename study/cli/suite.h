@@ -6,8 +6,9 @@
 //
 // Member paths are relative to the suite file. Each member runs as if given to `interlock run`
 // alone, into OUT/<member name>/ (so --resume resumes each one); the suite then writes
-// OUT/summary.md with one row per member: product, target, achieved, relative error, the
-// parameters found and the evaluations used.
+// OUT/summary.md with one row per member: product, metric (the objective's, the calibration's,
+// or for a study without either the test's first metric), target, achieved (that metric at the
+// best evaluation), relative error, the parameters found and the evaluations used.
 #pragma once
 
 #include <string>

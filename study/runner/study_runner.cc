@@ -324,6 +324,7 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
   evaluator.set_feasible(feasible);
 
   StudyOutcome outcome;
+  outcome.metric = metric;
   switch (spec.kind) {
     case StudyKind::kSingle:
       evaluator.Evaluate(StartPoint(spec), "single");

@@ -45,6 +45,9 @@ struct StudyOutcome {
   std::int64_t replicates_reused = 0;
   std::int64_t best_index = -1;  // store index of the best evaluation
   double best_value = 0.0;       // its objective (calibrate: the metric's value)
+  // The metric best_value is of: the objective's or calibration's, else (a single study or a
+  // sweep without an objective) the test's first metric.
+  std::string metric;
   std::vector<double> best_point;
   std::string termination;       // how the search ended ("" for single and sweep)
   bool target_met = false;       // calibrate: the best evaluation is within tolerance

@@ -31,7 +31,8 @@
 // pour takes the same number of steps at any scale.
 //
 // Parameters (SI units; defaults in brackets):
-//   template          built-in name ("peralta-5"; "sphere", "peralta-3" … "peralta-11", …) or
+//   template          built-in name ("peralta-5"; "sphere", "peralta-3" … "peralta-11",
+//                     "peralta-round-3" … "peralta-round-11", …) or
 //                     an inline template object {"name", "pebbles": [{"position", "radius"}]}
 //   particle_size     size the template is scaled to [m] (0.04: the thesis's coarse aggregate
 //                     is 30–42 mm; the time step grows with the size at a given overlap)

@@ -245,6 +245,36 @@ TEST(Cli, MpirunGivesTheSerialResults) {
   }
 }
 
+// A suite runs each member into OUT/<member name>/ and tabulates them in OUT/summary.md, each row
+// naming the metric its "achieved" value is of: a single study without an objective reports its
+// test's first metric (the analytic test's "value"), an optimization its objective's metric.
+TEST(Cli, SuiteSummaryNamesEachMembersMetric) {
+  const fs::path dir = TempDir("suite");
+  WriteFile(dir / "one.json", R"({
+    "name": "one-point", "kind": "single",
+    "test": {"name": "analytic", "parameters": {"function": "sphere", "x": [0.5, 0.0]}}
+  })");
+  WriteFile(dir / "search.json", R"({
+    "name": "norm-search", "kind": "optimize",
+    "test": {"name": "analytic", "parameters": {"function": "sphere", "x1": 0.0}},
+    "design": {"variables": [{"name": "x0", "lower": -1.0, "upper": 1.0, "initial": 0.5}]},
+    "objective": {"metric": "x_norm", "sense": "minimize"},
+    "search": {"algorithm": "LN_BOBYQA", "maxeval": 8}
+  })");
+  const fs::path suite = WriteFile(dir / "suite.json", R"({
+    "name": "two", "kind": "suite", "studies": ["one.json", "search.json"]
+  })");
+  const Result r = RunCli("run " + suite.string() + " --quiet --out " + (dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "out" / "one-point" / "results.h5"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "norm-search" / "results.h5"));
+  std::ifstream file(dir / "out" / "summary.md");
+  const std::string summary((std::istreambuf_iterator<char>(file)), {});
+  // f = 0.5^2 at the single point.
+  EXPECT_NE(summary.find("| one-point | - | value | - | 0.25 |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| norm-search | - | x_norm | - |"), std::string::npos) << summary;
+}
+
 TEST(Cli, ExistingStudyNeedsResumeOrForce) {
   const fs::path dir = TempDir("exists");
   const fs::path config = WriteFile(dir / "s.json", R"({
