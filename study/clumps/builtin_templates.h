@@ -27,13 +27,13 @@
 //
 // "peralta-round-3" … "peralta-round-11" are the same family with a rounder main unit: the top
 // and bottom pebbles 0.6 R from the middle centre instead of 1.1 R (2.6 R long, FE 1.31 for 3
-// pebbles, 1.22 for 11; AI 112° to 761°, 7 and 8 pebbles in the Georgia band). The angle-of-repose
-// test is why both ship (docs/repose-test-log.md; README "Clumps and aggregate shape"): heaps of
-// the elongated family stand at 33–35° whatever the mid-section pebbles (its FE of 1.81 alone
-// sets the angle), while the thesis's angle rises from 26° (3 pebbles) to 36° (11), only 4°
-// above its spheres at 3 pebbles. The rounder family rises at every added pebble (27.6° to 32°
-// at 2000 clumps). Pick "peralta-round-N" to reproduce the thesis's heaps, "peralta-N" for a
-// more elongated stone.
+// pebbles, 1.22 for 11; AI 112° to 761°, 7 and 8 pebbles in the Georgia band). The
+// angle-of-repose test is why both ship (docs/repose-test-log.md; README "Clumps and aggregate
+// shape"): heaps of the elongated family stand at 33–35° whatever the mid-section pebbles (its
+// FE of 1.81 alone sets the angle), while the thesis's angle rises from 26° (3 pebbles) to 36°
+// (11), only 4° above its spheres at 3 pebbles. The rounder family's mean angle rises at every
+// added pebble (27.9° to 30.9°, four heaps of 2000 each). Pick "peralta-round-N" to reproduce
+// the thesis's heaps, "peralta-N" for a more elongated stone.
 // The surcharge clump "consisting of sixty-six pebbles" (thesis §5.3, used to densify each
 // pair of lifts) and the 300 mm loading plate (§5.3, "an assembly of particles clumped
 // together to simulate a circular plate") are flat discs of pebbles; see PebbleDisc().
@@ -60,8 +60,8 @@ struct PeraltaFamilyOptions {
   void Validate() const;
 };
 
-// The rounder reading of the family, named "peralta-round-N": the defaults above with the top and
-// bottom pebbles 0.6 R from the middle centre (see the note above).
+// The rounder reading of the family, named "peralta-round-N": the defaults above with the top
+// and bottom pebbles 0.6 R from the middle centre (see the note above).
 PeraltaFamilyOptions RoundUnitFamily();
 
 // The thesis family member with `mid_pebbles` (0–8) mid-section pebbles: 3 + mid_pebbles
