@@ -132,10 +132,20 @@ ClumpTemplate SurchargeClump(double diameter) {
   return PebbleDisc("surcharge-66", 4, kPlateSpacingRatio * r, r);
 }
 
+// The built-in clump families, in the order BuiltinTemplateNames() lists them; each member's
+// name comes from its options' name_prefix, so a family is named in one place.
+namespace {
+std::array<PeraltaFamilyOptions, 2> BuiltinFamilies() {
+  return {PeraltaFamilyOptions{}, RoundUnitFamily()};
+}
+}  // namespace
+
 std::vector<std::string> BuiltinTemplateNames() {
   std::vector<std::string> names = {"sphere"};
-  for (const char* family : {"peralta-", "peralta-round-"}) {
-    for (int k = 0; k <= kMaxMidPebbles; ++k) names.push_back(family + std::to_string(3 + k));
+  for (const PeraltaFamilyOptions& family : BuiltinFamilies()) {
+    for (int k = 0; k <= kMaxMidPebbles; ++k) {
+      names.push_back(family.name_prefix + "-" + std::to_string(3 + k));
+    }
   }
   names.push_back("surcharge-66");
   names.push_back("loading-plate");
@@ -144,9 +154,10 @@ std::vector<std::string> BuiltinTemplateNames() {
 
 ClumpTemplate BuiltinTemplate(const std::string& name) {
   if (name == "sphere") return ClumpTemplate{"sphere", {{{0.0, 0.0, 0.0}, kSphereRadius}}};
-  for (int k = 0; k <= kMaxMidPebbles; ++k) {
-    if (name == "peralta-" + std::to_string(3 + k)) return PeraltaClump(k);
-    if (name == "peralta-round-" + std::to_string(3 + k)) return PeraltaClump(k, RoundUnitFamily());
+  for (const PeraltaFamilyOptions& family : BuiltinFamilies()) {
+    for (int k = 0; k <= kMaxMidPebbles; ++k) {
+      if (name == family.name_prefix + "-" + std::to_string(3 + k)) return PeraltaClump(k, family);
+    }
   }
   if (name == "surcharge-66") return SurchargeClump();
   if (name == "loading-plate") return LoadingPlate(kLoadingPlateDiameter);
