@@ -48,7 +48,7 @@ add_test(NAME engine_long_tests COMMAND engine_long_tests)
 set_tests_properties(engine_long_tests PROPERTIES LABELS long TIMEOUT 3600)
 
 # Component test folders own their CMakeLists.txt.
-foreach(component study optimizers runner geogrid geogrid_lab morphology gradation cyclic reports)
+foreach(component study optimizers runner geogrid geogrid_lab morphology gradation cyclic reports fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt AND
      NOT component IN_LIST INTERLOCK_SKIP_COMPONENTS)
     add_subdirectory(${component})

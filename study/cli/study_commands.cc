@@ -1,6 +1,7 @@
 // `interlock run`, `interlock check` and `interlock report`: the study commands.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -131,11 +132,16 @@ void Run(const RunArgs& a, MpiSession* mpi) {
   }
   // A suite: each member study in OUT/<member name>, then one table over all of them.
   const std::string out = a.out.empty() ? "results/" + suite.name : a.out;
-  std::vector<StudyRow> rows;
+  // Every member is checked before the first one runs: a typo in the last member must not
+  // surface hours into the suite.
+  std::vector<std::string> member_names;
   for (const std::string& member : suite.studies) {
     std::string text;
-    const StudySpec spec = LoadOrExit(member, text);
-    rows.push_back(RunOne(member, out + "/" + spec.name, a, mpi));
+    member_names.push_back(LoadOrExit(member, text).name);
+  }
+  std::vector<StudyRow> rows;
+  for (std::size_t k = 0; k < suite.studies.size(); ++k) {
+    rows.push_back(RunOne(suite.studies[k], out + "/" + member_names[k], a, mpi));
   }
   std::filesystem::create_directories(out);
   const std::string table = SuiteTable(suite, rows);
@@ -160,7 +166,22 @@ void PrintPlannedPoints(const StudySpec& spec) {
   for (const VariableSpec& v : spec.design.variables) header += "  " + v.name;
   for (const std::string& c : columns) header += "  " + c;
   fmt::print("{}\n", header);
+  // A sweep may plan thousands of points: show the first ones, then the totals.
+  constexpr std::size_t kRowsShown = 40;
+  double total_cost = 0.0;
+  bool have_cost = false;
   for (const PlannedPoint& p : planned) {
+    if (const auto it = p.estimates.find("estimated_cost"); it != p.estimates.end()) {
+      total_cost += it->second;
+      have_cost = true;
+    }
+  }
+  for (std::size_t k = 0; k < planned.size(); ++k) {
+    if (k == kRowsShown) {
+      fmt::print("  ... and {} more points\n", planned.size() - kRowsShown);
+      break;
+    }
+    const PlannedPoint& p = planned[k];
     std::string line = "  " + p.phase;
     for (double x : p.point) line += fmt::format("  {:.4g}", x);
     for (const std::string& c : columns) {
@@ -169,6 +190,12 @@ void PrintPlannedPoints(const StudySpec& spec) {
     }
     if (!p.skipped_because.empty()) line += "  skipped: " + p.skipped_because;
     fmt::print("{}\n", line);
+  }
+  if (have_cost) {
+    const double runs = static_cast<double>(std::max(1, spec.replicates.count));
+    fmt::print("estimated cost of these points: {:.3g} s per replicate, {:.3g} s for {} "
+               "replicate(s) on one core\n",
+               total_cost, total_cost * runs, spec.replicates.count);
   }
 }
 

@@ -18,6 +18,7 @@ add_library(interlock_config STATIC
   closest_name.cc
   config_error.cc
   config_file.cc
+  json_limits.cc
   json_text.cc
   nlopt_algorithms.cc
   schema_validator.cc

@@ -1,6 +1,8 @@
 #include "study/config/config_file.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -8,6 +10,7 @@
 #include <vector>
 
 #include "study/config/config_error.h"
+#include "study/config/json_limits.h"
 #include "study/config/json_text.h"
 
 namespace interlock {
@@ -16,17 +19,7 @@ namespace {
 // "line L, column C" of the byte nlohmann's parse_error points at. Its `byte` is the 1-based
 // count of bytes read when the error was found, i.e. the offending byte is text[byte - 1].
 std::string LineAndColumn(const std::string& text, std::size_t byte) {
-  const std::size_t offset = std::min(byte == 0 ? 0 : byte - 1, text.size());
-  std::size_t line = 1;
-  std::size_t line_start = 0;
-  for (std::size_t i = 0; i < offset; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      line_start = i + 1;
-    }
-  }
-  const std::size_t column = offset - line_start + 1;
-  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+  return LineAndColumnOf(text, byte == 0 ? 0 : byte - 1);
 }
 
 // nlohmann's message starts "[json.exception.parse_error.101] parse error at line 1, column
@@ -95,6 +88,11 @@ class DuplicateKeyFinder {
 }  // namespace
 
 nlohmann::json ParseConfigText(const std::string& text, const std::string& file) {
+  // Size, depth and number range first, on the text: the parser must never see a file that
+  // could exhaust memory or overflow a double (json_limits.h).
+  if (std::vector<ConfigIssue> limits = ScanJsonLimits(text); !limits.empty()) {
+    throw ConfigError(file, std::move(limits));
+  }
   DuplicateKeyFinder finder;
   nlohmann::json document;
   try {
@@ -103,6 +101,14 @@ nlohmann::json ParseConfigText(const std::string& text, const std::string& file)
     throw ConfigError(file, {{"", "",
                               "malformed JSON at " + LineAndColumn(text, error.byte) + ": " +
                                   ParserDetail(error.what())}});
+  } catch (const nlohmann::json::exception& error) {
+    // Anything else the parser refuses (the scan above catches the known cases): say so in
+    // words, without the library's "[json.exception...]" tag.
+    const std::string what = error.what();
+    const std::size_t tag_end = what.find("] ");
+    throw ConfigError(file, {{"", "",
+                              "not a readable JSON document: " +
+                                  (tag_end == std::string::npos ? what : what.substr(tag_end + 2))}});
   }
   std::vector<ConfigIssue> issues = finder.TakeIssues();
   if (!issues.empty()) throw ConfigError(file, std::move(issues));
@@ -115,8 +121,22 @@ LoadedConfig LoadConfigFile(const std::string& path) {
   if (std::filesystem::is_directory(path, error)) {
     throw ConfigError(path, {{"", "", "is a directory, not a config file"}});
   }
+  // Refuse a huge file before reading it into memory (the text scan repeats the check for
+  // text that does not come from a file).
+  const JsonLimits limits;
+  if (const std::uintmax_t size = std::filesystem::file_size(path, error);
+      !error && size > limits.max_bytes) {
+    throw ConfigError(path, {{"", "",
+                              "the file has " + std::to_string(size) +
+                                  " bytes; a config may have at most " +
+                                  std::to_string(limits.max_bytes) + " (is this the right file?)"}});
+  }
+  errno = 0;
   std::ifstream stream(path, std::ios::binary);
-  if (!stream) throw ConfigError(path, {{"", "", "cannot open the file for reading"}});
+  if (!stream) {
+    const std::string reason = errno != 0 ? std::string(" (") + std::strerror(errno) + ")" : "";
+    throw ConfigError(path, {{"", "", "cannot open the file for reading" + reason}});
+  }
   std::ostringstream buffer;
   buffer << stream.rdbuf();
   if (stream.bad()) throw ConfigError(path, {{"", "", "cannot read the file"}});

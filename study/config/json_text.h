@@ -20,4 +20,8 @@ std::string ChildPointer(const std::string& parent, std::size_t index);
 // large object does not flood an error listing. Never cuts inside a UTF-8 sequence.
 std::string CompactJson(const nlohmann::json& value, std::size_t max_chars = 80);
 
+// `text` cut to at most max_chars bytes, ending in "..." when cut, never inside a UTF-8
+// sequence: for echoing user input (a 10,000-character value or path) in a message.
+std::string CutText(std::string_view text, std::size_t max_chars = 80);
+
 }  // namespace interlock

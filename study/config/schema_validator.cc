@@ -14,8 +14,11 @@ namespace {
 using nlohmann::json;
 
 // Keywords whose value is ignored by validation (annotations, containers of definitions).
-const std::set<std::string> kIgnoredKeywords = {"$schema", "$comment", "title", "description",
-                                                "default", "examples", "$defs", "definitions"};
+// "x-pattern-rule" (Interlock's own annotation) words a "pattern" for people: the rule a failed
+// match reports instead of the regular expression.
+const std::set<std::string> kIgnoredKeywords = {"$schema",  "$comment", "title",
+                                                "description", "default", "examples",
+                                                "$defs",    "definitions", "x-pattern-rule"};
 // clang-format off
 const std::set<std::string> kCheckedKeywords = {
     "type", "enum", "const", "minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum",
@@ -344,7 +347,12 @@ void SchemaValidator::Check(const json& schema, const json& instance, const std:
     if (const auto pattern = schema.find("pattern"); pattern != schema.end()) {
       const std::string& source = pattern->get_ref<const std::string&>();
       if (!std::regex_search(text, patterns_.at(source))) {
-        add(pointer, &instance, "must match the pattern " + CompactJson(*pattern), false);
+        const auto rule = schema.find("x-pattern-rule");
+        add(pointer, &instance,
+            rule != schema.end() && rule->is_string()
+                ? rule->get<std::string>()
+                : "must match the pattern " + CompactJson(*pattern),
+            false);
       }
     }
   }

@@ -1,6 +1,8 @@
 #include "study/config/study_parser.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <set>
@@ -85,6 +87,64 @@ VariableKind VariableKindFrom(const std::string& text) {
   if (text == "integer") return VariableKind::kInteger;
   if (text == "categorical") return VariableKind::kCategorical;
   return VariableKind::kContinuous;
+}
+
+// The most test runs a study may plan (design points x replicates, counting every point a
+// search may use): each run's record lives in memory and in the store, so a count typed with
+// three zeros too many must be refused before anything is allocated, not end in bad_alloc.
+constexpr double kMaxPlannedRuns = 1e6;
+
+// Adds an issue when the study could plan more than kMaxPlannedRuns runs. Counted in doubles:
+// a grid's levels^variables overflows any integer.
+void CheckPlannedRuns(const StudySpec& spec, std::vector<ConfigIssue>& issues) {
+  const double replicates = std::max(1, spec.replicates.count);
+  double points = 1.0;
+  std::string where = "/replicates/count";
+  switch (spec.kind) {
+    case StudyKind::kSingle:
+      break;
+    case StudyKind::kSweep:
+      if (spec.sweep.method == SweepMethod::kLatinHypercube) {
+        points = spec.sweep.points;
+      } else {
+        // A grid takes `levels` values of a continuous variable, and every level of an integer
+        // or categorical one (optimizers/doe.h FullFactorial).
+        for (const VariableSpec& v : spec.design.variables) {
+          switch (v.kind) {
+            case VariableKind::kContinuous:
+              points *= std::max(1, spec.sweep.levels);
+              break;
+            case VariableKind::kInteger:
+              points *= std::max(1.0, std::floor(v.upper) - std::ceil(v.lower) + 1.0);
+              break;
+            case VariableKind::kCategorical:
+              points *= static_cast<double>(std::max<std::size_t>(1, v.choices.size()));
+              break;
+          }
+        }
+      }
+      where = "/sweep";
+      break;
+    case StudyKind::kOptimize:
+    case StudyKind::kCalibrate:
+      points = spec.search.maxeval + spec.search.initial_design.points;
+      where = "/search/maxeval";
+      break;
+  }
+  double runs = points * replicates;
+  if (spec.kind == StudyKind::kOptimize && spec.confirm.best > 0) {
+    const double confirm_replicates =
+        spec.confirm.replicates > 0 ? spec.confirm.replicates : replicates;
+    runs += (spec.confirm.best + static_cast<double>(spec.confirm.references.size())) *
+            confirm_replicates;
+  }
+  if (runs > kMaxPlannedRuns) {
+    char planned[32];
+    std::snprintf(planned, sizeof planned, "%.3g", runs);
+    issues.push_back({where, "",
+                      std::string("the study would plan up to ") + planned +
+                          " test runs (design points x replicates); at most 1e+06 are allowed"});
+  }
 }
 
 // Which optional sections each kind reads; any other present section is an error.
@@ -451,6 +511,7 @@ StudySpec ParseStudy(const json& document, std::vector<ConfigIssue>& issues) {
     spec.replicates.common_random_numbers =
         rep.Bool("common_random_numbers", spec.replicates.common_random_numbers);
   }
+  CheckPlannedRuns(spec, issues);
   spec.document = document;
   return spec;
 }

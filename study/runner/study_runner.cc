@@ -58,10 +58,34 @@ StudySpec WithRunDefaults(const StudySpec& given, const RunnerOptions& options) 
 
 }  // namespace
 
+opt::DesignPoints SweepPoints(const StudySpec& spec) {
+  const opt::DesignSpace space = ToDesignSpace(spec);
+  if (spec.sweep.method == SweepMethod::kGrid) return opt::FullFactorial(space, spec.sweep.levels);
+  opt::LatinHypercubeOptions lhs;
+  lhs.points = spec.sweep.points;
+  lhs.seed = spec.sweep.seed;
+  return opt::LatinHypercube(space, lhs);
+}
+
 std::vector<PlannedPoint> PlannedPoints(const StudySpec& spec) {
   std::vector<PlannedPoint> planned;
-  if (spec.kind != StudyKind::kOptimize && spec.kind != StudyKind::kCalibrate) return planned;
   const std::unique_ptr<VirtualTest> test = MakeVirtualTest(spec.test.name);
+  if (!test) return planned;
+  // A single run and a sweep's points are known in full before anything runs: their estimates
+  // (a run's cost above all) are the study's size.
+  if (spec.kind == StudyKind::kSingle || spec.kind == StudyKind::kSweep) {
+    const opt::DesignPoints points =
+        spec.kind == StudyKind::kSingle ? opt::DesignPoints{{}} : SweepPoints(spec);
+    for (const std::vector<double>& x : points) {
+      PlannedPoint p;
+      p.phase = spec.kind == StudyKind::kSingle ? "single" : "sweep";
+      p.point = x;
+      p.estimates = test->Estimate(ParametersAt(spec, x));
+      planned.push_back(std::move(p));
+    }
+    return planned;
+  }
+  if (spec.kind != StudyKind::kOptimize && spec.kind != StudyKind::kCalibrate) return planned;
   if (!test) return planned;
   const PrerunConstraints prerun(spec, *test);
   // The constraints bind the search; the confirmation's references run wherever they lie.
@@ -254,14 +278,7 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
   opt::DesignSpace space = ToDesignSpace(spec);
   opt::DesignPoints sweep_points;
   if (spec.kind == StudyKind::kSweep) {
-    if (spec.sweep.method == SweepMethod::kGrid) {
-      sweep_points = opt::FullFactorial(space, spec.sweep.levels);
-    } else {
-      opt::LatinHypercubeOptions lhs;
-      lhs.points = spec.sweep.points;
-      lhs.seed = spec.sweep.seed;
-      sweep_points = opt::LatinHypercube(space, lhs);
-    }
+    sweep_points = SweepPoints(spec);
     planned = static_cast<std::int64_t>(sweep_points.size());
   } else if (spec.kind == StudyKind::kOptimize || calibrate) {
     planned = spec.search.initial_design.points + spec.search.maxeval;

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "optimizers/doe.h"
 #include "study/config/study_spec.h"
 #include "study/runner/study_design.h"  // ParametersAt
 #include "study/store/result_store.h"
@@ -67,13 +68,17 @@ void CheckBeforeRun(const StudySpec& spec);
 // (VirtualTest::Estimate: particle counts, cost) and why the pre-run constraints would skip it
 // ("" when it runs; references always run: the constraints bind the search only).
 // `interlock check` prints them, so that a study can be sized before it runs.
+// Single runs and sweeps plan every point ("single", "sweep").
 struct PlannedPoint {
-  std::string phase;  // "design", "start" or "reference:NAME"
+  std::string phase;  // "single", "sweep", "design", "start" or "reference:NAME"
   std::vector<double> point;
   std::map<std::string, double> estimates;
   std::string skipped_because;
 };
 std::vector<PlannedPoint> PlannedPoints(const StudySpec& spec);
+
+// A sweep's points: the full-factorial grid or the Latin hypercube its "sweep" section asks for.
+optimizers::DesignPoints SweepPoints(const StudySpec& spec);
 
 // Throws ConfigError for problems found before any evaluation (unknown test, parameters the
 // test rejects, an objective metric the test does not report), StoreError for store problems.

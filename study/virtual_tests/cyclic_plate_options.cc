@@ -138,9 +138,9 @@ CyclicPlateOptions ReadCyclicPlateOptions(const nlohmann::json& p, const std::st
     cy::AggregateContact& c = s.aggregate;
     c.density = a.Positive("density", c.density, 1e5);
     c.normal_stiffness = a.Positive("normal_stiffness", c.normal_stiffness, 1e12);
-    c.shear_stiffness = a.Number("shear_stiffness", 0.5 * c.normal_stiffness, 0.0, 1e12);
+    c.shear_stiffness = a.Positive("shear_stiffness", 0.5 * c.normal_stiffness, 1e12);
     c.friction = a.Number("friction", c.friction, 0.0, 10.0);
-    c.normal_damping = a.Number("normal_damping", c.normal_damping, 0.0, 1.0);
+    c.normal_damping = a.DampingRatio("normal_damping", c.normal_damping);
     c.rolling_friction = a.Number("rolling_friction", c.rolling_friction, 0.0, 10.0);
     a.RejectUnknownKeys();
   }

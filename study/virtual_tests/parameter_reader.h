@@ -41,6 +41,17 @@ class ParameterReader {
     }
     return x;
   }
+  // A critical-damping ratio: a number in [0, 1), or the default when absent. The engine
+  // refuses beta >= 1 (engine/contact_properties.cc), so the check must too.
+  double DampingRatio(const std::string& key, double fallback) {
+    const double x = Number(key, fallback, 0.0, 1.0);
+    if (x >= 1.0) {
+      Issue(key, nlohmann::json(x).dump(),
+            "must be in [0, 1) (a critical-damping ratio of 1 or more is overdamped)");
+      return fallback;
+    }
+    return x;
+  }
   // A positive number (> 0), or the default when absent.
   double Positive(const std::string& key, double fallback, double upper = HUGE_VAL) {
     return Number(key, fallback, 0.0, upper, true);

@@ -8,6 +8,7 @@ add_executable(config_tests
   config_schema_suite_test.cc
   config_study_parser_test.cc
   config_examples_test.cc
+  json_limits_test.cc
 )
 target_link_libraries(config_tests PRIVATE interlock_config GTest::gtest_main)
 # Tests read the shipped examples from the source tree; the official JSON Schema test suite is

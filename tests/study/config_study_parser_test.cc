@@ -440,7 +440,7 @@ TEST(ParseStudy, CalibrationTargetMustNotBeZero) {
 TEST(ParseStudy, OutOfRangeIntegersAreIssuesNotOverflow) {
   json d = Optimize();
   d["search"]["maxeval"] = 1e12;
-  ExpectOneIssue(d, "/search/maxeval", "must be <= 2147483647");
+  ExpectOneIssue(d, "/search/maxeval", "must be <= 1000000");
 }
 
 TEST(ParseStudy, AllSemanticIssuesAtOnce) {
