@@ -42,6 +42,16 @@ StudySpec LoadOrExit(const std::string& path, std::string& text) {
   }
 }
 
+// A design variable's value as a person reads it: a categorical variable's point is its
+// choice's index, so the choice itself is printed.
+std::string ValueText(const VariableSpec& v, double x, int digits) {
+  const auto choice = static_cast<std::size_t>(std::llround(x));
+  if (v.kind == VariableKind::kCategorical && choice < v.choices.size()) {
+    return v.choices[choice].dump();
+  }
+  return fmt::format("{:.{}g}", x, digits);
+}
+
 StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs& a,
                 MpiSession* mpi) {
   std::string text;
@@ -80,12 +90,8 @@ StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs
       std::string point;
       for (std::size_t i = 0; i < outcome.best_point.size(); ++i) {
         const VariableSpec& v = spec.design.variables[i];
-        const auto choice = static_cast<std::size_t>(std::llround(outcome.best_point[i]));
-        // A categorical variable's point is its choice's index: print the choice.
-        const std::string value = v.kind == VariableKind::kCategorical && choice < v.choices.size()
-                                      ? v.choices[choice].dump()
-                                      : fmt::format("{:.6g}", outcome.best_point[i]);
-        point += fmt::format("{}{} = {}", i ? ", " : "", v.name, value);
+        point += fmt::format("{}{} = {}", i ? ", " : "", v.name,
+                             ValueText(v, outcome.best_point[i], 6));
       }
       fmt::print("best: {:.8g} at evaluation {}{}{}\n", outcome.best_value, outcome.best_index,
                  point.empty() ? "" : ": ", point);
@@ -183,7 +189,9 @@ void PrintPlannedPoints(const StudySpec& spec) {
     }
     const PlannedPoint& p = planned[k];
     std::string line = "  " + p.phase;
-    for (double x : p.point) line += fmt::format("  {:.4g}", x);
+    for (std::size_t i = 0; i < p.point.size() && i < spec.design.variables.size(); ++i) {
+      line += "  " + ValueText(spec.design.variables[i], p.point[i], 4);
+    }
     for (const std::string& c : columns) {
       const auto it = p.estimates.find(c);
       line += it == p.estimates.end() ? "  -" : fmt::format("  {:.4g}", it->second);
