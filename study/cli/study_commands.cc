@@ -24,6 +24,7 @@ struct RunArgs {
   bool force = false;
   bool quiet = false;
   int jobs = 1;
+  MpiOptions mpi;  // --worker-timeout, --task-deadline
 };
 
 // Parses and validates a study file; prints every issue and exits 2 on any.
@@ -52,7 +53,7 @@ StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs
   options.mode = a.resume ? OpenMode::kResume : (a.force ? OpenMode::kForce : OpenMode::kCreate);
   options.quiet = a.quiet;
   options.jobs = a.jobs;
-  std::unique_ptr<TaskRunner> mpi_runner = mpi ? mpi->MakeTaskRunner() : nullptr;
+  std::unique_ptr<TaskRunner> mpi_runner = mpi ? mpi->MakeTaskRunner(a.mpi) : nullptr;
   options.task_runner = mpi_runner.get();
   StudyOutcome& outcome = row.outcome;
   try {
@@ -63,6 +64,12 @@ StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs
   } catch (const StoreError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     throw ExitCode{kExitBadInput};
+  } catch (const WorkerLostError& e) {
+    // The store is closed by now (journal synced, results.h5 checkpointed); a stopped rank
+    // cannot finalize, so every rank ends here.
+    fmt::print(stderr, "error: {}: {}\n", spec.name, e.what());
+    if (mpi) mpi->AbortJob(kExitRunFailed);
+    throw ExitCode{kExitRunFailed};
   }
   const std::unique_ptr<ResultStore> store = ResultStore::OpenReadOnly(outcome.store_path);
   const ReportFiles report = WriteReportTables(*store, options.out_dir + "/report");
@@ -230,6 +237,29 @@ void AddStudyCommands(CLI::App& app, MpiSession* mpi) {
                   "Test runs at a time in this process, one thread each (replicates and design "
                   "points of a batch run side by side; under mpirun each rank runs one)")
       ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  // Seconds >= 0, said in those words (CLI11's NonNegativeNumber names DBL_MAX in full).
+  const CLI::Validator seconds(
+      [](std::string& text) -> std::string {
+        try {
+          const double v = std::stod(text);
+          if (std::isfinite(v) && v >= 0.0) return "";
+        } catch (const std::exception&) {
+        }
+        return "must be a number of seconds >= 0 (0: off), not '" + text + "'";
+      },
+      "SECONDS");
+  run->add_option("--worker-timeout", run_args->mpi.worker_timeout_s,
+                  "Under mpirun: a worker rank silent this long (SECONDS; a worker sends a "
+                  "heartbeat every 2 s, or a quarter of this if less, while a run lasts) is taken "
+                  "for stopped or hung, and the study stops with exit status 1, keeping what "
+                  "finished (then --resume); 0: wait forever")
+      ->check(seconds)
+      ->capture_default_str();
+  run->add_option("--task-deadline", run_args->mpi.task_deadline_s,
+                  "Under mpirun: a single run lasting longer than this (SECONDS) stops the study "
+                  "the same way, heartbeats or not; 0: no deadline")
+      ->check(seconds)
       ->capture_default_str();
   run->callback([run_args, mpi] { Run(*run_args, mpi); });
 
