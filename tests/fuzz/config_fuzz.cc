@@ -9,8 +9,10 @@
 // 1e308, a 10,000-character string, a NUL byte, "../x", deep nesting), a key deleted or
 // added, an array element dropped or repeated, a number scaled by up to 1e20; or, for one case
 // in eight, a mutation of the text itself (cut short, a number beyond double range, 100,000
-// levels of nesting, a control byte, a repeated key). `interlock check` runs on every case;
-// every case `check` accepts is then also given to `interlock run` for a short time. A finding:
+// levels of nesting, a control byte, a repeated key), or a string replaced by a config's file
+// name (a suite that lists itself or another suite, a member twice). `interlock check` runs on
+// every case; every case `check` accepts is then also given to `interlock run` for a short
+// time. A finding:
 //   crash        the process died of a signal (segfault, abort, out of memory);
 //   hang         check did not finish within 20 s;
 //   raw          a message carries library text instead of a config error ("[json.exception",
@@ -161,8 +163,16 @@ class Mutator {
     return values[Below(values.size())];
   }
 
+  // File names a string may be replaced by: a suite listing itself, another suite, a study
+  // twice.
+  void set_file_names(std::vector<std::string> names) { file_names_ = std::move(names); }
+
   void MutateTree(json& root) {
     json* node = RandomNode(root);
+    if (node->is_string() && !file_names_.empty() && Chance(0.3)) {
+      *node = file_names_[Below(file_names_.size())];
+      return;
+    }
     switch (Below(7)) {
       case 0:
       case 1:
@@ -242,6 +252,7 @@ class Mutator {
   }
 
   std::mt19937_64 rng_;
+  std::vector<std::string> file_names_;
 };
 
 bool ParseArgs(int argc, char** argv, Options& o) {
@@ -290,6 +301,9 @@ int main(int argc, char** argv) {
   }
 
   Mutator mutator(o.seed);
+  std::vector<std::string> file_names = {"fuzz-case.json", "./fuzz-case.json"};
+  for (const fs::path& seed : seeds) file_names.push_back(seed.filename().string());
+  mutator.set_file_names(file_names);
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -352,9 +366,6 @@ int main(int argc, char** argv) {
     }
     if (check.status != 0) continue;
     ++accepted;
-    // Suites run their members as studies; a case that is still a suite is covered by its
-    // members' own mutations.
-    if (text.find("\"suite\"") != std::string::npos) continue;
     ++ran;
     const fs::path out = work / "run";
     const Outcome run = Spawn({o.interlock, "run", file.string(), "--out", out.string(),
