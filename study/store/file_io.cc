@@ -15,9 +15,13 @@ namespace interlock {
 
 std::string ErrnoText(int error) { return std::strerror(error); }
 
+void ThrowIoError(const std::string& what, int error) {
+  throw StoreIoError(what + ErrnoText(error), error);
+}
+
 std::string ReadWholeFile(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw StoreError("cannot open " + path + ": " + ErrnoText(errno));
+  if (fd < 0) ThrowIoError("cannot open " + path + ": ", errno);
   std::string bytes;
   std::array<char, 1 << 16> buffer;
   while (true) {
@@ -26,7 +30,7 @@ std::string ReadWholeFile(const std::string& path) {
       if (errno == EINTR) continue;
       const int error = errno;
       ::close(fd);
-      throw StoreError("cannot read " + path + ": " + ErrnoText(error));
+      ThrowIoError("cannot read " + path + ": ", error);
     }
     if (got == 0) break;
     bytes.append(buffer.data(), static_cast<std::size_t>(got));
@@ -55,15 +59,15 @@ namespace {
 void SyncPath(const std::string& path, int flags, const char* what) {
   const int fd = ::open(path.c_str(), flags | O_CLOEXEC);
   if (fd < 0) {
-    throw StoreError("cannot open " + std::string(what) + " " + path +
-                     " to sync it: " + ErrnoText(errno));
+    ThrowIoError("cannot open " + std::string(what) + " " + path +
+                     " to sync it: ", errno);
   }
   const int result = ::fsync(fd);
   const int error = errno;
   ::close(fd);
   // Some file systems refuse fsync on directories (EINVAL); the rename has happened anyway.
   if (result != 0 && error != EINVAL) {
-    throw StoreError("cannot sync " + std::string(what) + " " + path + ": " + ErrnoText(error));
+    ThrowIoError("cannot sync " + std::string(what) + " " + path + ": ", error);
   }
 }
 

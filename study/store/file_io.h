@@ -10,6 +10,10 @@ namespace interlock {
 // "No space left on device" for the current errno (or `error`).
 std::string ErrnoText(int error);
 
+// Throws StoreIoError(WHAT + ErrnoText(error), error): WHAT names the file and the operation
+// ("cannot write DIR/results.h5.tmp: "), the rest is the system's reason.
+[[noreturn]] void ThrowIoError(const std::string& what, int error);
+
 // The whole content of PATH. Throws StoreError naming the path.
 std::string ReadWholeFile(const std::string& path);
 

@@ -133,6 +133,8 @@ std::vector<std::string> ReadStringValues(hid_t type, hid_t space, std::size_t c
 
 }  // namespace
 
+void DisableHdf5ErrorPrinting() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
 Hdf5Quiet::Hdf5Quiet() {
   if (H5Eget_auto2(H5E_DEFAULT, &function_, &data_) >= 0) restore_ = true;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);

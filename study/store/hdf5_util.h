@@ -29,6 +29,11 @@ class Hdf5Quiet {
   bool restore_ = false;
 };
 
+// Switches HDF5's automatic error printing off for the whole process (all threads' default
+// stacks): `interlock` calls it first thing, so that no code path can print a raw HDF5 error
+// stack; failures are translated into StoreError messages instead.
+void DisableHdf5ErrorPrinting();
+
 // An owned HDF5 identifier closed with the matching H5?close.
 class Hid {
  public:

@@ -61,7 +61,7 @@ std::string FrameJournalRecord(JournalRecordType type, std::string_view payload)
   return framed;
 }
 
-JournalScan ScanJournal(const std::string& path) {
+JournalScan ScanJournal(const std::string& path, bool accept_cut_header) {
   const std::string bytes = ReadWholeFile(path);
   JournalScan scan;
   scan.file_size = bytes.size();
@@ -95,6 +95,10 @@ JournalScan ScanJournal(const std::string& path) {
                                          std::string(rest.substr(kRecordHeaderSize, length))});
     offset += kRecordHeaderSize + length;
     scan.valid_size = offset;
+  }
+  if (scan.records.empty() && accept_cut_header) {
+    scan.header_cut = true;  // the loop only ends without a record at a tear or a zero tail
+    return scan;
   }
   if (scan.records.empty() || scan.records.front().type != JournalRecordType::kHeader) {
     throw StoreError(path + " is not an Interlock result journal (no header record)");
@@ -151,7 +155,7 @@ void JournalWriter::Lock(int fd, const std::string& path) {
     if (error == EWOULDBLOCK) {
       throw StoreError(path + " is being written by another process (or another store object)");
     }
-    throw StoreError("cannot lock " + path + ": " + ErrnoText(error));
+    ThrowIoError("cannot lock " + path + ": ", error);
   }
 }
 
@@ -167,20 +171,20 @@ JournalWriter JournalWriter::Create(const std::string& path,
     framed += FrameJournalRecord(record.type, record.payload);
   {
     const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) throw StoreError("cannot create " + temporary + ": " + ErrnoText(errno));
+    if (fd < 0) ThrowIoError("cannot create " + temporary + ": ", errno);
     int error = WriteAllAt(fd, framed, 0);
     if (error == 0 && sync && ::fdatasync(fd) != 0) error = errno;
     ::close(fd);
     if (error != 0) {
       ::unlink(temporary.c_str());
-      throw StoreError("cannot write " + temporary + ": " + ErrnoText(error));
+      ThrowIoError("cannot write " + temporary + ": ", error);
     }
   }
   std::error_code rename_error;
   std::filesystem::rename(temporary, path, rename_error);
   if (rename_error) {
     ::unlink(temporary.c_str());
-    throw StoreError("cannot rename " + temporary + " to " + path + ": " + rename_error.message());
+    ThrowIoError("cannot rename " + temporary + " to " + path + ": ", rename_error.value());
   }
   if (sync) SyncDirectory(DirectoryOf(path));
   return OpenForAppend(path, framed.size(), sync, sync_max_fraction);
@@ -189,20 +193,20 @@ JournalWriter JournalWriter::Create(const std::string& path,
 JournalWriter JournalWriter::OpenForAppend(const std::string& path, std::uint64_t valid_size,
                                            bool sync, double sync_max_fraction) {
   const int fd = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
-  if (fd < 0) throw StoreError("cannot open " + path + " for writing: " + ErrnoText(errno));
+  if (fd < 0) ThrowIoError("cannot open " + path + " for writing: ", errno);
   Lock(fd, path);
   struct stat info {};
   if (::fstat(fd, &info) != 0) {
     const int error = errno;
     ::close(fd);
-    throw StoreError("cannot stat " + path + ": " + ErrnoText(error));
+    ThrowIoError("cannot stat " + path + ": ", error);
   }
   if (static_cast<std::uint64_t>(info.st_size) != valid_size) {
     // Cut the torn tail of a killed writer, or the next record would follow garbage.
     if (::ftruncate(fd, static_cast<off_t>(valid_size)) != 0 || (sync && ::fdatasync(fd) != 0)) {
       const int error = errno;
       ::close(fd);
-      throw StoreError("cannot cut the torn tail off " + path + ": " + ErrnoText(error));
+      ThrowIoError("cannot cut the torn tail off " + path + ": ", error);
     }
   }
   return JournalWriter(path, fd, valid_size, sync, sync_max_fraction);
@@ -220,7 +224,7 @@ int JournalWriter::SyncNow() {
 void JournalWriter::Sync() {
   if (fd_ < 0 || !sync_ || !unsynced_) return;
   if (const int error = SyncNow(); error != 0) {
-    throw StoreError("cannot sync " + path_ + ": " + ErrnoText(error));
+    ThrowIoError("cannot sync " + path_ + ": ", error);
   }
 }
 
@@ -238,7 +242,7 @@ void JournalWriter::Append(JournalRecordType type, std::string_view payload) {
     // Leave no partial record behind: what the journal held before stays valid and complete.
     // (If even the truncation fails, the scan on the next open still ignores the torn tail.)
     if (::ftruncate(fd_, static_cast<off_t>(size_)) == 0 && sync_) ::fdatasync(fd_);
-    throw StoreError("cannot append to " + path_ + ": " + ErrnoText(error));
+    ThrowIoError("cannot append to " + path_ + ": ", error);
   }
   size_ += framed.size();
 }

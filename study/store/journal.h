@@ -40,11 +40,15 @@ struct JournalScan {
   std::vector<JournalRecord> records;
   std::uint64_t valid_size = 0;  // bytes of whole records; a torn tail, if any, starts here
   std::uint64_t file_size = 0;
+  // The file ends inside its first record (empty, or cut inside the header): no records. Only
+  // set when ScanJournal is asked to accept it; the store then rebuilds from results.h5.
+  bool header_cut = false;
 };
 
 // Reads every whole record of PATH, ignoring a torn tail. StoreError naming the path if PATH
-// cannot be read, is not a journal, or is damaged before its last record.
-JournalScan ScanJournal(const std::string& path);
+// cannot be read, is not a journal, or is damaged before its last record; also if it ends
+// inside its first record, unless `accept_cut_header` (then header_cut and no records).
+JournalScan ScanJournal(const std::string& path, bool accept_cut_header = false);
 
 class JournalWriter {
  public:

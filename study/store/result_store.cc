@@ -2,17 +2,20 @@
 #include "study/store/result_store.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <filesystem>
 #include <optional>
 #include <unordered_map>
 
+#include "study/store/config_identity.h"
 #include "study/store/file_io.h"
 #include "study/store/journal.h"
 #include "study/store/record_codec.h"
 #include "study/store/sha256.h"
 #include "study/store/store_contents.h"
 #include "study/store/store_file.h"
+#include "study/store/store_write_lock.h"
 
 namespace interlock {
 namespace {
@@ -38,10 +41,13 @@ StorePaths PathsIn(const std::string& directory) {
           (absolute / kJournalFileName).string()};
 }
 
+// Only a file that is there is removed: on a read-only file system unlink() of a missing file
+// fails with EROFS, and "cannot remove results.h5.tmp" would hide the real problem.
 void RemoveIfPresent(const std::string& path) {
   std::error_code error;
+  if (!fs::exists(fs::symlink_status(path, error))) return;
   fs::remove(path, error);
-  if (error) throw StoreError("cannot remove " + path + ": " + error.message());
+  if (error) ThrowIoError("cannot remove " + path + ": ", error.value());
 }
 
 // A time series whose x and y differ in length is refused before anything is written.
@@ -67,17 +73,24 @@ class FileResultStore final : public ResultStore {
     for (std::size_t i = 0; i < contents_.evaluations.size(); ++i) {
       keys_.emplace(contents_.evaluations[i].Key(), i);
     }
+    if (journal_) {
+      const std::lock_guard lock(StoreWriteMutex());
+      RegisterOpenStore(paths_.directory);
+    }
   }
 
   ~FileResultStore() override {
+    if (!journal_) return;
+    const std::lock_guard lock(StoreWriteMutex());
     // A normal exit without Finish() (an error in the study) still leaves results.h5 current.
-    if (journal_ && dirty_) {
+    if (dirty_) {
       try {
         Checkpoint();
       } catch (...) {
         // The journal holds everything; the next open rebuilds results.h5 from it.
       }
     }
+    UnregisterOpenStore(paths_.directory);
   }
 
   const std::vector<EvaluationRecord>& evaluations() const override {
@@ -90,6 +103,7 @@ class FileResultStore final : public ResultStore {
   }
 
   const EvaluationRecord& Append(EvaluationRecord record) override {
+    const std::lock_guard lock(StoreWriteMutex());
     JournalWriter& journal = Writable("append an evaluation");
     for (const ReplicateResult& replicate : record.replicates) CheckSeries(replicate);
     record.index = static_cast<std::int64_t>(contents_.evaluations.size());
@@ -107,6 +121,7 @@ class FileResultStore final : public ResultStore {
   }
 
   void AppendReplicate(const FinishedReplicate& finished) override {
+    const std::lock_guard lock(StoreWriteMutex());
     JournalWriter& journal = Writable("append a replicate");
     CheckSeries(finished.result);
     journal.Append(JournalRecordType::kReplicate, EncodeFinishedReplicate(finished));
@@ -124,6 +139,7 @@ class FileResultStore final : public ResultStore {
   }
 
   void SetBest(std::int64_t evaluation_index) override {
+    const std::lock_guard lock(StoreWriteMutex());
     JournalWriter& journal = Writable("set the best evaluation");
     if (evaluation_index < -1 ||
         evaluation_index >= static_cast<std::int64_t>(contents_.evaluations.size())) {
@@ -138,6 +154,7 @@ class FileResultStore final : public ResultStore {
   }
 
   void Finish(const std::string& finished_time) override {
+    const std::lock_guard lock(StoreWriteMutex());
     JournalWriter& journal = Writable("finish the study");
     journal.Append(JournalRecordType::kFinish, EncodeFinish(finished_time));
     contents_.finished = finished_time;
@@ -146,6 +163,7 @@ class FileResultStore final : public ResultStore {
   }
 
   void Checkpoint() override {
+    const std::lock_guard lock(StoreWriteMutex());
     JournalWriter& journal = Writable("write results.h5");
     const Clock::time_point start = Clock::now();
     try {
@@ -171,6 +189,8 @@ class FileResultStore final : public ResultStore {
   std::string path() const override { return paths_.store; }
   std::string journal_path() const override { return paths_.journal; }
   std::string last_checkpoint_error() const override { return last_checkpoint_error_; }
+  std::string open_note() const override { return open_note_; }
+  void set_open_note(std::string note) { open_note_ = std::move(note); }
 
   // results.h5 lacks something the journal has (written at the next checkpoint or at close).
   void MarkDirty() { dirty_ = true; }
@@ -209,6 +229,7 @@ class FileResultStore final : public ResultStore {
   Clock::time_point last_checkpoint_end_;
   double last_checkpoint_seconds_ = 0.0;
   std::string last_checkpoint_error_;
+  std::string open_note_;
 };
 
 std::unique_ptr<ResultStore> CreateNew(const StorePaths& paths, StoreContents contents,
@@ -229,56 +250,144 @@ std::unique_ptr<ResultStore> CreateNew(const StorePaths& paths, StoreContents co
   return store;
 }
 
-// The journal's contents, checked against results.h5 beside it: a results.h5 that is not an
-// Interlock store (or is damaged) is refused rather than overwritten; one of another config is
-// a leftover of a kForce interrupted between its two renames and is rebuilt.
-StoreContents LoadFromJournal(const StorePaths& paths, JournalScan& scan, bool& store_current) {
-  scan = ScanJournal(paths.journal);
-  StoreContents contents = ReplayJournal(scan, paths.journal);
-  store_current = false;
-  if (fs::exists(paths.store)) {
+std::string Count(std::size_t n) {
+  return std::to_string(n) + (n == 1 ? " evaluation" : " evaluations");
+}
+
+// The first evaluation of `shorter` that is not the same as `longer`'s of the same index (by
+// EvaluationRecord::Key()); none when `shorter`'s history is a prefix of `longer`'s.
+std::optional<std::size_t> FirstDisagreement(const StoreContents& shorter,
+                                             const StoreContents& longer) {
+  for (std::size_t i = 0; i < shorter.evaluations.size(); ++i) {
+    if (i >= longer.evaluations.size() ||
+        shorter.evaluations[i].Key() != longer.evaluations[i].Key()) {
+      return i;
+    }
+  }
+  return std::nullopt;
+}
+
+// What a directory holds, reconciled from its two files (the rules: result_store.h).
+struct ExistingStore {
+  StoreContents contents;
+  std::optional<JournalScan> scan;  // the journal to append to; none: build it from contents
+  bool store_current = false;       // results.h5 holds what `contents` holds
+  std::string note;                 // what was repaired, one line for the user
+};
+
+// `writable`: the caller will append (kResume) and rebuilds the journal where it is short; else
+// (report) nothing is written, and a journal of another study beside results.h5 is ignored.
+ExistingStore LoadExisting(const StorePaths& paths, bool writable) {
+  ExistingStore existing;
+  const bool have_store = fs::exists(paths.store);
+  if (!fs::exists(paths.journal)) {
+    // results.h5 without its journal (copied, or the journal was deleted): rebuilt from it.
+    existing.contents = ReadStoreFile(paths.store);
+    return existing;
+  }
+  // A journal cut inside its header holds nothing results.h5 lacks, when results.h5 is there.
+  JournalScan scan = ScanJournal(paths.journal, /*accept_cut_header=*/have_store);
+  const std::string action = writable ? "rebuilt it from " : "reading ";
+  if (scan.header_cut) {
     try {
-      const StoreFileHeader header = ReadStoreFileHeader(paths.store);
-      store_current =
-          header.config_sha256 == contents.config_sha256 &&
-          header.evaluation_count == static_cast<std::int64_t>(contents.evaluations.size());
+      existing.contents = ReadStoreFile(paths.store);
+    } catch (const StoreIoError&) {
+      throw;
+    } catch (const StoreError& error) {
+      throw StoreError(paths.journal + " is cut short inside its header (" +
+                       std::to_string(scan.file_size) + " bytes), and " + error.what() +
+                       ": neither file holds the study; use --force to start over");
+    }
+    existing.note = "note: " + paths.journal + " was cut short (" +
+                    std::to_string(scan.file_size) + " bytes, inside its header); " + action +
+                    paths.store + " (" + Count(existing.contents.evaluations.size()) + ")";
+    return existing;
+  }
+  StoreContents journal = ReplayJournal(scan, paths.journal);
+  if (have_store) {
+    StoreFileHeader header;
+    try {
+      header = ReadStoreFileHeader(paths.store);
+    } catch (const StoreIoError&) {
+      throw;
     } catch (const StoreError& error) {
       throw StoreError(std::string(error.what()) + "; delete it to rebuild it from " +
                        paths.journal + ", or use --force to start over");
     }
+    const std::size_t logged = journal.evaluations.size();
+    if (header.config_sha256 != journal.config_sha256) {
+      // Writing: a leftover of a kForce interrupted between its two renames; the journal is the
+      // new study and results.h5 is rebuilt. Reading: a journal of another study beside a
+      // copied results.h5 is not this store's.
+      if (!writable) {
+        existing.contents = ReadStoreFile(paths.store);
+        return existing;
+      }
+    } else if (header.evaluation_count > static_cast<std::int64_t>(logged)) {
+      // The journal is short (cut by hand or by a tool): results.h5's history is longer. Take
+      // it if the journal's is a prefix of it, never roll back to the shorter one.
+      StoreContents stored = ReadStoreFile(paths.store);
+      if (const std::optional<std::size_t> at = FirstDisagreement(journal, stored)) {
+        throw StoreError(
+            paths.directory + ": " + kJournalFileName + " (" + Count(logged) + ") and " +
+            kStoreFileName + " (" + Count(stored.evaluations.size()) +
+            ") disagree at evaluation " + std::to_string(*at) +
+            ", so neither is a complete history: keep the file you trust, move the other out of "
+            "the directory, and resume (either file alone rebuilds the other)");
+      }
+      // Replicates journaled for an evaluation results.h5 does not hold stay usable.
+      std::unordered_map<std::string, bool> stored_keys;
+      for (const EvaluationRecord& record : stored.evaluations) stored_keys[record.Key()] = true;
+      for (const FinishedReplicate& finished : journal.finished_replicates) {
+        if (!stored_keys.count(finished.evaluation_key)) {
+          stored.finished_replicates.push_back(finished);
+        }
+      }
+      existing.note = "note: " + paths.journal + " was short (" + Count(logged) + "; " +
+                      kStoreFileName + " holds " + Count(stored.evaluations.size()) + "); " +
+                      action + paths.store;
+      existing.contents = std::move(stored);
+      return existing;
+    } else {
+      existing.store_current = header.evaluation_count == static_cast<std::int64_t>(logged);
+    }
   }
-  return contents;
+  existing.contents = std::move(journal);
+  existing.scan = std::move(scan);
+  return existing;
 }
 
-std::unique_ptr<ResultStore> Resume(const StorePaths& paths, const std::string& config_sha256,
+// Refuses a store of another study: another config, by content (whitespace and key order do
+// not count), naming what changed.
+void CheckSameStudy(const StorePaths& paths, const StoreContents& contents,
+                    const std::string& config_text) {
+  if (contents.config_sha256 == Sha256Hex(config_text) ||
+      SameStudyConfig(contents.config_text, config_text)) {
+    return;
+  }
+  throw StoreError(paths.directory + " holds another study's results ('" + contents.study_name +
+                   "', " + Count(contents.evaluations.size()) +
+                   "); the config differs at " +
+                   DescribeConfigChange(contents.config_text, config_text) +
+                   ". Choose another output directory, or use --force to discard the stored "
+                   "results and start over");
+}
+
+std::unique_ptr<ResultStore> Resume(const StorePaths& paths, const std::string& config_text,
                                     const Provenance& provenance, const StoreOptions& options) {
-  StoreContents contents;
-  std::optional<JournalWriter> journal;
+  ExistingStore existing = LoadExisting(paths, /*writable=*/true);
+  StoreContents& contents = existing.contents;
+  CheckSameStudy(paths, contents, config_text);
   Provenance session = provenance;
   session.finished.clear();
-  // results.h5 is rebuilt at once when the journal is ahead of it (a killed study); when it is
-  // current, only the new session is missing and the next checkpoint writes it.
-  bool store_current = false;
-  if (fs::exists(paths.journal)) {
-    JournalScan scan;
-    contents = LoadFromJournal(paths, scan, store_current);
-    if (contents.config_sha256 != config_sha256) {
-      throw StoreError(paths.directory + " holds another study's results (config_sha256 " +
-                       contents.config_sha256 + ", this config " + config_sha256 +
-                       "); use --force to replace them or choose another output directory");
-    }
-    journal.emplace(JournalWriter::OpenForAppend(paths.journal, scan.valid_size, options.sync,
-                                                 options.sync_max_fraction));
+  std::optional<JournalWriter> journal;
+  if (existing.scan) {
+    journal.emplace(JournalWriter::OpenForAppend(paths.journal, existing.scan->valid_size,
+                                                 options.sync, options.sync_max_fraction));
     journal->Append(JournalRecordType::kSession, EncodeSession(session));
     contents.sessions.push_back(session);
   } else {
-    // results.h5 without its journal (copied, or the journal was deleted): rebuild the journal.
-    contents = ReadStoreFile(paths.store);
-    if (contents.config_sha256 != config_sha256) {
-      throw StoreError(paths.directory + " holds another study's results (config_sha256 " +
-                       contents.config_sha256 + ", this config " + config_sha256 +
-                       "); use --force to replace them or choose another output directory");
-    }
+    // No journal, or a short one: rebuilt (atomically) from results.h5.
     contents.sessions.push_back(session);
     journal.emplace(JournalWriter::Create(paths.journal, JournalRecordsOf(contents), options.sync,
                                           options.sync_max_fraction));
@@ -286,7 +395,10 @@ std::unique_ptr<ResultStore> Resume(const StorePaths& paths, const std::string& 
   contents.finished.clear();
   auto store =
       std::make_unique<FileResultStore>(paths, std::move(contents), std::move(journal), options);
-  if (store_current) {
+  store->set_open_note(existing.note);
+  // results.h5 is rebuilt at once when the journal is ahead of it (a killed study); when it is
+  // current, only the new session is missing and the next checkpoint writes it.
+  if (existing.store_current) {
     store->MarkDirty();
   } else {
     store->Checkpoint();
@@ -306,12 +418,19 @@ std::unique_ptr<ResultStore> ResultStore::Open(const std::string& directory,
                                                const std::string& study_name,
                                                const Provenance& provenance, OpenMode mode,
                                                const StoreOptions& options) {
+  // The whole open writes (temporary files, a rebuilt journal or results.h5): a stop signal
+  // waits for it.
+  const std::lock_guard lock(StoreWriteMutex());
   const StorePaths paths = PathsIn(directory);
   std::error_code error;
   fs::create_directories(paths.directory, error);
   if (error || !fs::is_directory(paths.directory)) {
-    throw StoreError("cannot create the study directory " + paths.directory + ": " +
-                     (error ? error.message() : std::string("a file of that name exists")));
+    const std::string what = "cannot create the study directory " + paths.directory + ": ";
+    // A file in the way is the user's --out; anything else is the file system's refusal.
+    if (error && error.value() != ENOTDIR && error.value() != EEXIST) {
+      ThrowIoError(what, error.value());
+    }
+    throw StoreError(what + (error ? error.message() : std::string("a file of that name exists")));
   }
   if (IsLockedByOther(paths.journal)) {
     throw StoreError(paths.directory +
@@ -324,11 +443,10 @@ std::unique_ptr<ResultStore> ResultStore::Open(const std::string& directory,
     throw StoreError(paths.directory + " already holds a result store (" + kStoreFileName + ", " +
                      kJournalFileName + "); use --resume or --force");
   }
-  const std::string config_sha256 = Sha256Hex(config_text);
   // Leftovers of a writer killed while writing a temporary file.
   RemoveIfPresent(paths.store + ".tmp");
   RemoveIfPresent(paths.journal + ".tmp");
-  if (mode == OpenMode::kResume && exists) return Resume(paths, config_sha256, provenance, options);
+  if (mode == OpenMode::kResume && exists) return Resume(paths, config_text, provenance, options);
 
   if (mode == OpenMode::kForce) {
     RemoveIfPresent(paths.store);
@@ -337,7 +455,7 @@ std::unique_ptr<ResultStore> ResultStore::Open(const std::string& directory,
   StoreContents contents;
   contents.study_name = study_name;
   contents.config_text = config_text;
-  contents.config_sha256 = config_sha256;
+  contents.config_sha256 = Sha256Hex(config_text);
   Provenance session = provenance;
   session.finished.clear();
   contents.sessions.push_back(session);
@@ -351,20 +469,11 @@ std::unique_ptr<ResultStore> ResultStore::OpenReadOnly(const std::string& path) 
   const bool have_store = fs::exists(file_paths.store);
   const bool have_journal = fs::exists(file_paths.journal);
   if (!have_store && !have_journal) throw StoreError(file_paths.store + " does not exist");
-
-  StoreContents contents;
-  if (have_journal) {
-    contents = ReplayJournal(ScanJournal(file_paths.journal), file_paths.journal);
-    // A journal of another study next to a copied results.h5 is not this store's.
-    if (have_store &&
-        ReadStoreFileHeader(file_paths.store).config_sha256 != contents.config_sha256) {
-      contents = ReadStoreFile(file_paths.store);
-    }
-  } else {
-    contents = ReadStoreFile(file_paths.store);
-  }
-  return std::make_unique<FileResultStore>(file_paths, std::move(contents), std::nullopt,
-                                           StoreOptions{});
+  ExistingStore existing = LoadExisting(file_paths, /*writable=*/false);
+  auto store = std::make_unique<FileResultStore>(file_paths, std::move(existing.contents),
+                                                 std::nullopt, StoreOptions{});
+  store->set_open_note(existing.note);
+  return store;
 }
 
 }  // namespace interlock

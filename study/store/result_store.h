@@ -45,7 +45,15 @@
 // never a crash. A failed write (full disk, unwritable directory) is a StoreError and leaves
 // what was stored before intact.
 //
-// Not thread-safe: the study runner calls one store from one thread. References returned by
+// Journal vs results.h5: the journal is the truth, but when it holds fewer evaluations than
+// results.h5 (cut short by hand or by a tool, or cut inside its header) and its evaluations are a
+// prefix of results.h5's, results.h5's longer history is taken and the journal is rebuilt from
+// it (open_note() says so); when the two disagree, Open refuses and says which file holds what.
+// Nothing is ever rolled back silently.
+//
+// Not thread-safe: the study runner calls one store from one thread. Every write also holds the
+// process-wide StoreWriteMutex() (store_write_lock.h), so that a signal thread can wait for the
+// write in progress to end before the process exits. References returned by
 // evaluations(), Find() and Append() stay valid until the next Append().
 #pragma once
 
@@ -59,9 +67,24 @@
 
 namespace interlock {
 
+// A store that cannot be used as it is: not a store, damaged, another study's, or refused by the
+// open mode. The CLI reports it as bad input (exit status 2) unless it is a StoreIoError.
 class StoreError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// A StoreError caused by the file system, not by what the user gave: a full disk, a read-only
+// file system, a directory without permission, a failed read or sync. The CLI reports it as a
+// run failure (exit status 1). error_number() is the errno (0 if none was known).
+class StoreIoError : public StoreError {
+ public:
+  StoreIoError(const std::string& what, int error_number)
+      : StoreError(what), error_number_(error_number) {}
+  int error_number() const { return error_number_; }
+
+ private:
+  int error_number_ = 0;
 };
 
 struct Provenance {
@@ -79,8 +102,9 @@ struct Provenance {
 enum class OpenMode {
   // New study: refuse if DIR already holds a store (StoreError says to use --resume or --force).
   kCreate,
-  // Continue: the stored config must be the same study (config_sha256), else StoreError; a DIR
-  // without a store starts the study afresh.
+  // Continue: the stored config must be the same study, else StoreError naming the JSON
+  // pointers that differ; a DIR without a store starts the study afresh. "The same" is the same
+  // canonical content (config_identity.h): whitespace and key order do not matter.
   kResume,
   // Replace whatever is there.
   kForce,
@@ -111,7 +135,9 @@ class ResultStore {
                                            const StoreOptions& options = {});
   // Opens an existing store read-only (for `interlock report`). PATH is results.h5 or its
   // directory; when the study's journal lies beside it (a study still running, or killed),
-  // the evaluations come from the journal, which is never behind results.h5.
+  // the evaluations come from the journal, which is never behind results.h5 -- unless the
+  // journal was cut short (truncated, or inside its header): then results.h5's longer history
+  // is read and open_note() says so.
   static std::unique_ptr<ResultStore> OpenReadOnly(const std::string& path);
   // Whether DIR holds a store (results.h5 or results.journal).
   static bool Exists(const std::string& directory);
@@ -156,6 +182,9 @@ class ResultStore {
   virtual std::string path() const = 0;                   // DIR/results.h5
   virtual std::string journal_path() const = 0;           // DIR/results.journal
   virtual std::string last_checkpoint_error() const = 0;  // "" if the last checkpoint worked
+  // One line for the user when Open found something to repair and repaired it (a journal cut
+  // short, rebuilt from the longer results.h5); "" otherwise.
+  virtual std::string open_note() const = 0;
 };
 
 }  // namespace interlock

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <set>
@@ -172,10 +173,23 @@ void WriteHdf5File(const std::string& path, const StoreContents& contents) {
   Check(H5Pset_fapl_core(access.get(), std::size_t{1} << 20, 1), "core driver");
   // HDF5 1.8+ structures: checksummed superblock and object headers, compact groups.
   Check(H5Pset_libver_bounds(access.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), "format bounds");
+  // Creating the file is our own open(), so that a directory we cannot write to is an errno we
+  // can name rather than HDF5's text.
+  const int probe = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (probe < 0) ThrowIoError("cannot create " + path + ": ", errno);
+  ::close(probe);
   Hid file(Check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, create.get(), access.get()), "create file"),
            H5Fclose);
   WriteContents(file.get(), contents);
   file.Close("write file");  // the core driver writes the file here: a full disk fails here
+}
+
+// HDF5 reports a failed write(2) as a page of internals ("errno = 28, error message = 'No space
+// left on device', ... bytes actually written = 18446744073709551615"): the errno it names, or 0.
+int ErrnoInHdf5Text(const std::string& text) {
+  const std::size_t at = text.find("errno = ");
+  if (at == std::string::npos) return 0;
+  return std::atoi(text.c_str() + at + 8);
 }
 
 // Reads the written file back (from the page cache), seals it and syncs it.
@@ -186,11 +200,11 @@ void SealFile(const std::string& path, bool sync) {
   }
   SealImage(image);
   const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
-  if (fd < 0) throw StoreError("cannot open " + path + ": " + ErrnoText(errno));
+  if (fd < 0) ThrowIoError("cannot open " + path + ": ", errno);
   int error = WriteAllAt(fd, std::string_view(image).substr(0, kStoreSealSize), 0);
   if (error == 0 && sync && ::fsync(fd) != 0) error = errno;
   if (::close(fd) != 0 && error == 0) error = errno;
-  if (error != 0) throw StoreError("cannot write " + path + ": " + ErrnoText(error));
+  if (error != 0) ThrowIoError("cannot write " + path + ": ", error);
 }
 
 }  // namespace
@@ -199,15 +213,27 @@ void WriteStoreFileAtomically(const std::string& path, const StoreContents& cont
   const Hdf5Quiet quiet;
   const std::string temporary = path + ".tmp";
   try {
-    std::filesystem::remove(temporary);
-    WriteHdf5File(temporary, contents);
+    try {
+      WriteHdf5File(temporary, contents);
+    } catch (const StoreIoError&) {
+      throw;
+    } catch (const StoreError& error) {
+      if (const int number = ErrnoInHdf5Text(error.what()); number > 0) {
+        ThrowIoError("cannot write " + temporary + ": ", number);
+      }
+      throw StoreError("cannot write " + path + ": " + error.what());
+    }
     SealFile(temporary, sync);
-    std::filesystem::rename(temporary, path);
+    std::error_code rename_error;
+    std::filesystem::rename(temporary, path, rename_error);
+    if (rename_error) {
+      ThrowIoError("cannot rename " + temporary + " to " + path + ": ", rename_error.value());
+    }
     if (sync) SyncDirectory(DirectoryOf(path));
-  } catch (const std::exception& error) {
+  } catch (const StoreError&) {
     std::error_code ignored;
     std::filesystem::remove(temporary, ignored);
-    throw StoreError("cannot write " + path + ": " + error.what());
+    throw;
   }
 }
 

@@ -630,6 +630,8 @@ TEST(ResultStore, JournalTornTailIsIgnoredAndDamageIsRefused) {
   for (std::uintmax_t cut : {size_two + 1, size_two + 19, size_two + 23, size_two + 24,
                              (size_two + size_three) / 2, size_three - 1}) {
     SCOPED_TRACE(cut);
+    // The journal alone (results.h5 beside it would hold the longer history: next test).
+    fs::remove(dir / "results.h5");
     WriteFile(dir / "results.journal", journal.substr(0, cut));
     EXPECT_EQ(ResultStore::OpenReadOnly(dir.path())->evaluations().size(), 2u);
     {
@@ -648,6 +650,7 @@ TEST(ResultStore, JournalTornTailIsIgnoredAndDamageIsRefused) {
               "");
   }
   // A zero-filled tail (power loss before the data reached the disk) is a torn tail too.
+  fs::remove(dir / "results.h5");
   WriteFile(dir / "results.journal", journal.substr(0, size_two) + std::string(300, '\0'));
   EXPECT_EQ(OpenStore(dir.path(), OpenMode::kResume)->evaluations().size(), 2u);
   // Damage before the last record is refused, not skipped: records after it would be lost.
@@ -668,6 +671,97 @@ TEST(ResultStore, JournalTornTailIsIgnoredAndDamageIsRefused) {
               OpenStore(dir.path(), OpenMode::kResume);
             }).find("not an Interlock result journal"),
             std::string::npos);
+}
+
+// A journal cut short (by hand, by a tool, by a full disk's repair) while results.h5 holds the
+// longer history: the longer history wins, for reading and for resuming, and the journal is
+// rebuilt from results.h5 -- never a silent roll-back to the shorter one.
+TEST(ResultStore, AShortJournalNeverRollsBackTheLongerResultsH5) {
+  TempDir dir;
+  std::vector<std::uintmax_t> sizes;  // journal size after each evaluation
+  {
+    auto store = OpenStore(dir.path(), OpenMode::kCreate);
+    for (int i = 0; i < 10; ++i) {
+      store->Append(MakeRecord(i));
+      sizes.push_back(fs::file_size(dir / "results.journal"));
+    }
+    store->Finish("2026-01-02T05:00:00Z");
+  }
+  const std::string journal = ReadFile(dir / "results.journal");
+  const std::string results = ReadFile(dir / "results.h5");
+  // At a record boundary, inside a record, inside the header record, and empty.
+  for (const std::uintmax_t cut : {sizes[3], sizes[3] + 30, std::uintmax_t{40}, std::uintmax_t{10},
+                                   std::uintmax_t{0}}) {
+    SCOPED_TRACE(cut);
+    WriteFile(dir / "results.h5", results);
+    WriteFile(dir / "results.journal", journal.substr(0, cut));
+    {
+      const auto read = ResultStore::OpenReadOnly(dir.path());
+      EXPECT_EQ(read->evaluations().size(), 10u);
+      EXPECT_TRUE(read->finished());
+      EXPECT_NE(read->open_note().find("10 evaluations"), std::string::npos) << read->open_note();
+      EXPECT_NE(read->open_note().find("results.journal"), std::string::npos);
+    }
+    {
+      auto store = OpenStore(dir.path(), OpenMode::kResume);
+      ASSERT_EQ(store->evaluations().size(), 10u);
+      EXPECT_NE(store->open_note().find("rebuilt it from"), std::string::npos)
+          << store->open_note();
+      EXPECT_EQ(Difference(store->evaluations()[9],
+                           [] {
+                             EvaluationRecord r = MakeRecord(9);
+                             r.index = 9;
+                             return r;
+                           }()),
+                "");
+      EXPECT_EQ(store->Append(MakeRecord(10)).index, 10);
+    }
+    // The rebuilt journal holds everything on its own.
+    fs::remove(dir / "results.h5");
+    const auto alone = ResultStore::OpenReadOnly(dir.path());
+    EXPECT_EQ(alone->evaluations().size(), 11u);
+    EXPECT_EQ(alone->open_note(), "");
+  }
+
+  // A journal whose history is not a prefix of results.h5's (another run of the same config):
+  // neither file is taken over the other, and the message says which holds what.
+  TempDir other;
+  {
+    auto store = OpenStore(other.path(), OpenMode::kCreate);
+    store->Append(MakeRecord(50));
+  }
+  WriteFile(dir / "results.h5", results);
+  fs::copy_file(other / "results.journal", dir / "results.journal",
+                fs::copy_options::overwrite_existing);
+  const std::string error = StoreErrorOf([&] { OpenStore(dir.path(), OpenMode::kResume); });
+  EXPECT_NE(error.find("disagree at evaluation 0"), std::string::npos) << error;
+  EXPECT_NE(error.find("results.h5 (10 evaluations)"), std::string::npos) << error;
+  EXPECT_NE(error.find("results.journal (1 evaluation)"), std::string::npos) << error;
+  EXPECT_EQ(ReadFile(dir / "results.h5"), results);  // nothing was overwritten
+}
+
+// A study is its config's content: whitespace and key order do not make another study (existing
+// stores, which record the hash of the verbatim text, stay resumable), a changed value does, and
+// the refusal names the JSON pointer that changed and what --force would do.
+TEST(ResultStore, ResumeComparesConfigsByContentAndNamesWhatChanged) {
+  TempDir dir;
+  OpenStore(dir.path(), OpenMode::kCreate)->Append(MakeRecord(0));
+  const std::string reformatted = "{\n  \"design\": {\"x\": [0,   1]},\n  \"study\": \"unit\"\n}\n";
+  {
+    auto store = OpenStore(dir.path(), OpenMode::kResume, reformatted);
+    EXPECT_EQ(store->evaluations().size(), 1u);
+    EXPECT_EQ(store->config_text(), kConfig);  // the study keeps the text it started with
+  }
+  const std::string changed = R"({"study": "unit", "design": {"x": [0, 3]}})";
+  const std::string error = StoreErrorOf([&] { OpenStore(dir.path(), OpenMode::kResume, changed); });
+  EXPECT_NE(error.find("/design/x/1: 1 -> 3"), std::string::npos) << error;
+  EXPECT_NE(error.find("--force to discard"), std::string::npos) << error;
+  EXPECT_NE(error.find("1 evaluation"), std::string::npos) << error;
+  const std::string long_value = R"({"study": "unit", "design": {"x": [0, 1]}, "note": ")" +
+                                 std::string(200, 'n') + "\"}";
+  const std::string cut = StoreErrorOf([&] { OpenStore(dir.path(), OpenMode::kResume, long_value); });
+  EXPECT_NE(cut.find("/note: (absent) -> \"nnn"), std::string::npos) << cut;
+  EXPECT_LT(cut.size(), 400u) << cut;
 }
 
 TEST(ResultStore, UnwritableDirectoryIsAStoreError) {
@@ -708,6 +802,8 @@ TEST(ResultStore, FullDiskFailsCleanlyAndKeepsWhatWasStored) {
         code |= 1;
       } catch (const StoreError& error) {
         if (std::string(error.what()).find("cannot append") == std::string::npos) code |= 2;
+        // A file system's refusal, not the user's input: the CLI makes it exit status 1.
+        if (dynamic_cast<const StoreIoError*>(&error) == nullptr) code |= 2;
       }
       if (store->evaluations().size() != 5) code |= 4;
       try {
