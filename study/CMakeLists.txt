@@ -79,6 +79,8 @@ add_executable(interlock
   cli/demo_command.cc
   cli/morphology_command.cc
   cli/study_commands.cc
+  cli/stop_signals.cc
+  cli/store_errors.cc
   cli/suite.cc
 )
 add_dependencies(interlock interlock_version)

@@ -15,10 +15,13 @@
 #include "reports/optimization_report.h"
 #include "reports/tables.h"
 #include "study/cli/commands.h"
+#include "study/cli/stop_signals.h"
+#include "study/cli/store_errors.h"
 #include "study/cli/suite.h"
 #include "study/config/config_file.h"
 #include "study/config/study_parser.h"
 #include "study/runner/study_runner.h"
+#include "study/store/config_identity.h"
 #include "study/metrics/solid_fraction.h"
 #include "study/scenes/pour_periodic.h"
 #include "study/scenes/settle_demo.h"
@@ -29,6 +32,8 @@ namespace {
 struct DemoArgs {
   bool engine = false;
   std::string out;
+  bool resume = false;  // continue the demo study stored in --out
+  bool force = false;   // replace whatever --out holds
   bool quiet = false;
   int layers = 6;
   double seconds = 0.3;
@@ -36,6 +41,35 @@ struct DemoArgs {
   int threads = 0;
   int jobs = 0;  // 0: one per core
 };
+
+// The open mode of the demo's store, by `run`'s rules plus one: without --resume or --force, a
+// directory holding the demo's own earlier store (the same study, by content) is replaced (a
+// demonstration starts afresh), and one holding any other study's store is refused, never
+// replaced. Exits 2 when refused.
+OpenMode DemoOpenMode(const DemoArgs& a, const std::string& out_dir, const std::string& text) {
+  if (a.resume && a.force) {
+    fmt::print(stderr, "error: --resume and --force exclude each other\n");
+    throw ExitCode{kExitBadInput};
+  }
+  if (a.resume) return OpenMode::kResume;
+  if (a.force || !ResultStore::Exists(out_dir)) return OpenMode::kForce;
+  std::string stored;
+  try {
+    stored = ResultStore::OpenReadOnly(out_dir)->config_text();
+  } catch (const StoreError& e) {
+    fmt::print(stderr, "error: {} holds a result store that cannot be read ({}); interlock "
+               "demo replaces only its own earlier demo store: use --force to replace it, or "
+               "choose another --out\n", out_dir, e.what());
+    throw ExitCode{kExitBadInput};
+  }
+  if (!SameStudyConfig(stored, text)) {
+    fmt::print(stderr, "error: {} holds another study's results; interlock demo replaces only "
+               "its own earlier demo store: use --force to replace them, or choose another "
+               "--out\n", out_dir);
+    throw ExitCode{kExitBadInput};
+  }
+  return OpenMode::kForce;
+}
 
 void RunDefaultStudy(const DemoArgs& a) {
   const std::string text = generated::kDefaultStudyJson;
@@ -47,14 +81,20 @@ void RunDefaultStudy(const DemoArgs& a) {
   }
   RunnerOptions options;
   options.out_dir = a.out.empty() ? "results/" + spec.name : a.out;
-  options.mode = OpenMode::kForce;  // a demonstration: start afresh each time
+  options.mode = DemoOpenMode(a, options.out_dir, text);
   options.quiet = a.quiet;
   options.jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
   if (!a.quiet) {
     fmt::print("Default study '{}' ({}):\n{}\n\n", spec.name, generated::kDefaultStudyFile,
                spec.description);
   }
-  StudyRow row{spec, RunStudy(spec, text, options)};
+  SetResumeHint("interlock demo --resume --out " + options.out_dir);
+  StudyRow row{spec, {}};
+  try {
+    row.outcome = RunStudy(spec, text, options);
+  } catch (const StoreError& e) {
+    throw ExitCode{ReportStoreError(e, "interlock demo --resume --out " + options.out_dir)};
+  }
   const std::unique_ptr<ResultStore> store = ResultStore::OpenReadOnly(row.outcome.store_path);
   const ReportFiles report = WriteReportTables(*store, options.out_dir + "/report");
   if (spec.kind == StudyKind::kOptimize) {
@@ -127,6 +167,12 @@ void AddDemoCommand(CLI::App& app) {
               "engine demonstration instead)");
   auto args = std::make_shared<DemoArgs>();
   demo->add_option("--out", args->out, "Output directory (default: results/optimize-demo)");
+  demo->add_flag("--resume", args->resume,
+                 "Continue the demo study stored in the output directory");
+  demo->add_flag("--force", args->force,
+                 "Replace whatever the output directory holds (without --resume or --force, "
+                 "only an earlier store of the demo itself is replaced; another study's store "
+                 "is refused)");
   demo->add_flag("--quiet", args->quiet, "No progress line");
   demo->add_option("--jobs", args->jobs, "Test runs at a time (0: one per core)")
       ->check(CLI::Range(0, 1024))

@@ -6,16 +6,25 @@
 
 #include "engine/error.h"
 #include "study/cli/commands.h"
+#include "study/cli/stop_signals.h"
 #include "study/runner/mpi_session.h"
+#include "study/store/hdf5_util.h"
 #include "study/version.h"
 
 int main(int argc, char** argv) {
+  // Before any thread starts (MPI's, OpenMP's, --jobs'): every thread inherits the blocked
+  // SIGTERM/SIGINT, and only the stop thread takes them (study/cli/stop_signals.h).
+  interlock::cli::BlockStopSignals();
+  // No raw HDF5 error stack on any path: the store turns failures into messages.
+  interlock::DisableHdf5ErrorPrinting();
   // Under mpirun, ranks above 0 only run the tasks rank 0 sends (study/runner/mpi_session.h).
   interlock::MpiSession mpi(argc, argv);
   if (mpi.active() && mpi.rank() > 0) {
+    interlock::cli::UnblockStopSignals();  // a worker holds no store: a signal just ends it
     mpi.ServeTasks();
     return 0;
   }
+  interlock::cli::StartStopSignalThread();
   CLI::App app{
       "Interlock: finds the aggregate gradation a triaxial geogrid stabilizes best, with its own "
       "DEM engine, NLopt search and HDF5 results."};

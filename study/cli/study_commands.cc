@@ -7,6 +7,8 @@
 
 #include "reports/tables.h"
 #include "study/cli/commands.h"
+#include "study/cli/stop_signals.h"
+#include "study/cli/store_errors.h"
 #include "study/cli/suite.h"
 #include "study/config/config_file.h"
 #include "study/config/study_parser.h"
@@ -41,6 +43,11 @@ StudySpec LoadOrExit(const std::string& path, std::string& text) {
   }
 }
 
+// How to continue a study stopped by a signal or an I/O failure.
+std::string ResumeCommand(const std::string& config, const std::string& out_dir) {
+  return "interlock run " + config + " --resume --out " + out_dir;
+}
+
 StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs& a,
                 MpiSession* mpi) {
   std::string text;
@@ -55,14 +62,14 @@ StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs
   std::unique_ptr<TaskRunner> mpi_runner = mpi ? mpi->MakeTaskRunner() : nullptr;
   options.task_runner = mpi_runner.get();
   StudyOutcome& outcome = row.outcome;
+  SetResumeHint(ResumeCommand(config, options.out_dir));
   try {
     outcome = RunStudy(spec, text, options);
   } catch (const ConfigError& e) {
     fmt::print(stderr, "{}: {}\n", config, e.what());
     throw ExitCode{kExitBadInput};
   } catch (const StoreError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    throw ExitCode{kExitBadInput};
+    throw ExitCode{ReportStoreError(e, ResumeCommand(config, options.out_dir))};
   }
   const std::unique_ptr<ResultStore> store = ResultStore::OpenReadOnly(outcome.store_path);
   const ReportFiles report = WriteReportTables(*store, options.out_dir + "/report");
@@ -197,9 +204,9 @@ void Report(const std::string& path, const std::string& out) {
   try {
     store = ResultStore::OpenReadOnly(path);
   } catch (const StoreError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    throw ExitCode{kExitBadInput};
+    throw ExitCode{ReportStoreError(e, "")};
   }
+  if (!store->open_note().empty()) fmt::print(stderr, "{}\n", store->open_note());
   const std::filesystem::path dir =
       out.empty() ? std::filesystem::path(store->path()).parent_path() / "report"
                   : std::filesystem::path(out);

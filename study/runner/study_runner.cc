@@ -247,6 +247,8 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
   }
   std::unique_ptr<ResultStore> store =
       ResultStore::Open(options.out_dir, config_text, spec.name, provenance, options.mode);
+  // A repair made at open (a short journal rebuilt from results.h5) is said, never silent.
+  if (!store->open_note().empty()) std::fprintf(stderr, "%s\n", store->open_note().c_str());
 
   const bool maximize = !calibrate && spec.objective &&
                         spec.objective->sense == ObjectiveSense::kMaximize;

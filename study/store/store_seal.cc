@@ -27,6 +27,12 @@ std::uint64_t GetLe(std::string_view bytes, std::size_t at, int count) {
   return value;
 }
 
+// A repacked file (h5repack, h5copy...) keeps our user block and so a seal that no longer
+// matches; it cannot be told from a damaged one, so it is refused, with the way out.
+constexpr std::string_view kRepackHint =
+    "; if an HDF5 tool such as h5repack rewrote it (they keep the old seal), blank its user "
+    "block as docs/results-layout.md (\"Copying and repacking\") says to read it";
+
 }  // namespace
 
 void SealImage(std::string& image) {
@@ -40,18 +46,19 @@ void SealImage(std::string& image) {
 bool CheckSeal(std::string_view bytes, const std::string& path) {
   if (bytes.size() < 24 || bytes.substr(0, kSealMagic.size()) != kSealMagic) return false;
   if (GetLe(bytes, 20, 4) != Crc32(bytes.substr(0, 20))) {
-    throw StoreError(path + " is damaged (its seal in the first 512 bytes does not match)");
+    throw StoreError(path + " is damaged (its seal in the first 512 bytes does not match)" +
+                     std::string(kRepackHint));
   }
   const std::uint64_t length = GetLe(bytes, 8, 8);
   if (length != bytes.size()) {
     throw StoreError(path + " is " + (bytes.size() < length ? "truncated" : "extended") + " (" +
                      std::to_string(bytes.size()) + " bytes, " + std::to_string(length) +
-                     " when written)");
+                     " when written)" + std::string(kRepackHint));
   }
   if (GetLe(bytes, 16, 4) != Crc32(bytes.substr(kStoreSealSize))) {
     throw StoreError(path +
                      " is damaged (CRC-32 mismatch: changed since it was written, by damage "
-                     "or by another program)");
+                     "or by another program)" + std::string(kRepackHint));
   }
   return true;
 }

@@ -4,8 +4,10 @@
 // Why: HDF5 1.10 can crash (not just fail) on some damaged metadata, and checksums only part of
 // it. The store checks the seal before HDF5 parses a byte, so a truncated or damaged results.h5
 // is a StoreError naming what is wrong, never a crash. A file without a seal (another program's,
-// or one re-packed by h5repack) is handed to HDF5 as it is and must prove itself by its
-// 'format' attribute.
+// or a repacked store whose user block was blanked as docs/results-layout.md says) is handed to
+// HDF5 as it is and must prove itself by its 'format' attribute. h5repack (1.10.8) keeps the
+// user block, so a repacked store carries a stale seal: it cannot be told from a truncated or
+// damaged file and is refused, and the message points to the procedure.
 #pragma once
 
 #include <cstddef>

@@ -2,6 +2,7 @@
 add_executable(runner_tests
   study_runner_test.cc
   cli_resume_test.cc
+  cli_store_test.cc
   optimize_stages_test.cc
 )
 target_link_libraries(runner_tests PRIVATE interlock_study interlock_reports GTest::gtest_main)
