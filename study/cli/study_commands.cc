@@ -8,6 +8,8 @@
 
 #include "reports/tables.h"
 #include "study/cli/commands.h"
+#include "study/cli/stop_signals.h"
+#include "study/cli/store_errors.h"
 #include "study/cli/suite.h"
 #include "study/config/config_file.h"
 #include "study/config/study_parser.h"
@@ -53,6 +55,11 @@ std::string ValueText(const VariableSpec& v, double x, int digits) {
   return fmt::format("{:.{}g}", x, digits);
 }
 
+// How to continue a study stopped by a signal or an I/O failure.
+std::string ResumeCommand(const std::string& config, const std::string& out_dir) {
+  return "interlock run " + config + " --resume --out " + out_dir;
+}
+
 StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs& a,
                 MpiSession* mpi) {
   std::string text;
@@ -67,14 +74,14 @@ StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs
   std::unique_ptr<TaskRunner> mpi_runner = mpi ? mpi->MakeTaskRunner(a.mpi) : nullptr;
   options.task_runner = mpi_runner.get();
   StudyOutcome& outcome = row.outcome;
+  SetResumeHint(ResumeCommand(config, options.out_dir));
   try {
     outcome = RunStudy(spec, text, options);
   } catch (const ConfigError& e) {
     fmt::print(stderr, "{}: {}\n", config, e.what());
     throw ExitCode{kExitBadInput};
   } catch (const StoreError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    throw ExitCode{kExitBadInput};
+    throw ExitCode{ReportStoreError(e, ResumeCommand(config, options.out_dir))};
   } catch (const WorkerLostError& e) {
     // The store is closed by now (journal synced, results.h5 checkpointed); a stopped rank
     // cannot finalize, so every rank ends here.
@@ -239,9 +246,9 @@ void Report(const std::string& path, const std::string& out) {
   try {
     store = ResultStore::OpenReadOnly(path);
   } catch (const StoreError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    throw ExitCode{kExitBadInput};
+    throw ExitCode{ReportStoreError(e, "")};
   }
+  if (!store->open_note().empty()) fmt::print(stderr, "{}\n", store->open_note());
   const std::filesystem::path dir =
       out.empty() ? std::filesystem::path(store->path()).parent_path() / "report"
                   : std::filesystem::path(out);

@@ -2,6 +2,7 @@
 add_executable(runner_tests
   study_runner_test.cc
   cli_resume_test.cc
+  cli_store_test.cc
   optimize_stages_test.cc
   cli_input_test.cc
   mpi_fault_test.cc
