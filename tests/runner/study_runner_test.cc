@@ -105,7 +105,7 @@ TEST(StudyRunner, ADirectoryWithAnotherStudyIsRefusedWithoutResumeOrForce) {
   RunText(kSphereOptimize, dir);
   EXPECT_THROW(RunText(kSphereOptimize, dir), StoreError);
   std::string other = kSphereOptimize;
-  other.replace(other.find("sphere-cobyla"), 13, "sphere-other!");
+  other.replace(other.find("sphere-cobyla"), 13, "sphere-other1");
   EXPECT_THROW(RunText(other, dir, OpenMode::kResume), StoreError);
   EXPECT_NO_THROW(RunText(other, dir, OpenMode::kForce));
 }
