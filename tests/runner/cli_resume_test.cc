@@ -19,42 +19,18 @@
 
 #include "study/store/journal.h"
 #include "study/store/result_store.h"
+#include "tests/runner/cli_util.h"
 
 namespace interlock {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string output;  // stdout and stderr together
-};
+using Result = test::CliResult;
+constexpr auto RunCli = &test::RunInterlock;
+constexpr auto WriteFile = &test::WriteText;
 
-Result RunCli(const std::string& args) {
-  const std::string command = std::string(INTERLOCK_CLI) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("interlock-cli-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-fs::path WriteFile(const fs::path& path, const std::string& text) {
-  std::ofstream(path) << text;
-  return path;
-}
+fs::path TempDir(const std::string& name) { return test::FreshDir(name); }
 
 // The revision is read at every build, not once at configure time: a binary built after a
 // commit names that commit (the provenance every result store records).

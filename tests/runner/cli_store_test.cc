@@ -18,29 +18,18 @@
 #include <thread>
 
 #include "study/store/result_store.h"
+#include "tests/runner/cli_util.h"
 
 namespace interlock {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string output;  // stdout and stderr together
-};
-
-Result RunCli(const std::string& args) {
-  const std::string command = std::string(INTERLOCK_CLI) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = test::CliResult;
+constexpr auto RunCli = &test::RunInterlock;
+constexpr auto WriteFile = &test::WriteText;
+constexpr auto ReadFile = &test::ReadText;
+constexpr auto Essentials = &test::StoreEssentials;
 
 fs::path TempDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() /
@@ -49,16 +38,6 @@ fs::path TempDir(const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
-}
-
-fs::path WriteFile(const fs::path& path, const std::string& text) {
-  std::ofstream(path) << text;
-  return path;
-}
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 // A tmpfs of `size` (e.g. "200k") at DIR; false if this process may not mount (not root, or in
@@ -94,19 +73,6 @@ const char* kSweepReformatted = R"({"replicates": {"base_seed": 11, "count": 2},
                          {"upper": 3.0, "lower": -1.0, "name": "x1"}]},
 "test": {"parameters": {"noise_std": 0.1, "delay_s": 0.02, "function": "rosenbrock"},
          "name": "analytic"}})";
-
-// index, phase, point and objective of every evaluation, bit for bit (not the wall times).
-std::string Essentials(const fs::path& dir) {
-  const auto store = ResultStore::OpenReadOnly((dir / "results.h5").string());
-  std::ostringstream out;
-  out.precision(17);
-  for (const auto& e : store->evaluations()) {
-    out << e.index << ' ' << e.phase;
-    for (double x : e.point) out << ' ' << x;
-    out << ' ' << e.objective << ' ' << e.std_dev << '\n';
-  }
-  return out.str();
-}
 
 // No raw library text reaches the user.
 void ExpectNoRawHdf5(const std::string& output) {

@@ -1,5 +1,6 @@
 // Helpers for tests that run the real `interlock` executable (INTERLOCK_CLI) as a user would:
-// its exit status and everything it printed, and a fresh folder per test and process.
+// its exit status and everything it printed, a fresh folder per test and process, and a
+// store's results in a form two runs can be compared by.
 #pragma once
 
 #include <sys/wait.h>
@@ -9,7 +10,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 #include <string>
+
+#include "study/store/result_store.h"
 
 namespace interlock::test {
 
@@ -44,6 +49,25 @@ inline std::filesystem::path FreshDir(const std::string& name) {
 inline std::filesystem::path WriteText(const std::filesystem::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
   return path;
+}
+
+inline std::string ReadText(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Index, phase, point, objective and spread of every evaluation in DIR/results.h5, exactly
+// (not the wall times): what two runs of one study must share bit for bit.
+inline std::string StoreEssentials(const std::filesystem::path& dir) {
+  const auto store = ResultStore::OpenReadOnly((dir / "results.h5").string());
+  std::ostringstream out;
+  out.precision(17);
+  for (const auto& e : store->evaluations()) {
+    out << e.index << ' ' << e.phase;
+    for (double x : e.point) out << ' ' << x;
+    out << ' ' << e.objective << ' ' << e.std_dev << '\n';
+  }
+  return out.str();
 }
 
 }  // namespace interlock::test

@@ -22,6 +22,7 @@
 
 #include "study/store/journal.h"
 #include "study/store/result_store.h"
+#include "tests/runner/cli_util.h"
 
 namespace interlock {
 namespace {
@@ -29,49 +30,17 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("interlock-mpi-fault-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+constexpr auto WriteFile = &test::WriteText;
+constexpr auto ReadFile = &test::ReadText;
+constexpr auto Essentials = &test::StoreEssentials;
 
-fs::path WriteFile(const fs::path& path, const std::string& text) {
-  std::ofstream(path) << text;
-  return path;
-}
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream file(path);
-  return std::string((std::istreambuf_iterator<char>(file)), {});
-}
-
-// index, phase, point, objective and spread of every evaluation, exactly (not the wall times).
-std::string Essentials(const fs::path& dir) {
-  const auto store = ResultStore::OpenReadOnly((dir / "results.h5").string());
-  std::ostringstream out;
-  out.precision(17);
-  for (const auto& e : store->evaluations()) {
-    out << e.index << ' ' << e.phase;
-    for (double x : e.point) out << ' ' << x;
-    out << ' ' << e.objective << ' ' << e.std_dev << '\n';
-  }
-  return out.str();
-}
+fs::path TempDir(const std::string& name) { return test::FreshDir("mpi-fault-" + name); }
 
 // `interlock ARGS` in this process's foreground; its exit status (-1 if it did not exit).
 int RunCli(const std::string& args, std::string* output = nullptr) {
-  const std::string command = std::string(INTERLOCK_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return -1;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  std::string text;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) text.append(buf.data(), n);
-  const int status = pclose(pipe);
-  if (output) *output = text;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const test::CliResult r = test::RunInterlock(args);
+  if (output) *output = r.output;
+  return r.status;
 }
 
 // The parent pid of `pid`, from /proc/PID/stat (-1 if gone).
