@@ -91,28 +91,8 @@ TEST(Cli, UnavailableTestIsExitTwo) {
   EXPECT_NE(r.output.find("/test/name"), std::string::npos) << r.output;
 }
 
-const char* kSlowSweep = R"({
-  "name": "slow-sweep", "kind": "sweep",
-  "test": {"name": "analytic", "parameters": {"function": "rosenbrock", "delay_s": 0.02,
-                                              "noise_std": 0.1}},
-  "design": {"variables": [{"name": "x0", "lower": -2.0, "upper": 2.0},
-                           {"name": "x1", "lower": -1.0, "upper": 3.0}]},
-  "sweep": {"method": "latin_hypercube", "points": 40, "seed": 3},
-  "replicates": {"count": 2, "base_seed": 11}
-})";
-
-// index, phase, point and objective of every evaluation (not the wall times).
-std::string Essentials(const fs::path& dir) {
-  const auto store = ResultStore::OpenReadOnly((dir / "results.h5").string());
-  std::ostringstream out;
-  out.precision(17);
-  for (const auto& e : store->evaluations()) {
-    out << e.index << ' ' << e.phase;
-    for (double x : e.point) out << ' ' << x;
-    out << ' ' << e.objective << ' ' << e.std_dev << '\n';
-  }
-  return out.str();
-}
+const char* kSlowSweep = test::kSlowSweepStudy;
+constexpr auto Essentials = &test::StoreEssentials;
 
 // `interlock run CONFIG --quiet --out OUT` in a child process; its pid (-1 if fork failed).
 pid_t StartStudy(const fs::path& config, const fs::path& out) {

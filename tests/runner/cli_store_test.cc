@@ -55,15 +55,7 @@ class Unmount {
   fs::path dir_;
 };
 
-const char* kSweep = R"({
-  "name": "slow-sweep", "kind": "sweep",
-  "test": {"name": "analytic", "parameters": {"function": "rosenbrock", "delay_s": 0.02,
-                                              "noise_std": 0.1}},
-  "design": {"variables": [{"name": "x0", "lower": -2.0, "upper": 2.0},
-                           {"name": "x1", "lower": -1.0, "upper": 3.0}]},
-  "sweep": {"method": "latin_hypercube", "points": 40, "seed": 3},
-  "replicates": {"count": 2, "base_seed": 11}
-})";
+const char* kSweep = test::kSlowSweepStudy;
 
 // The same study, reformatted: other whitespace, other key order.
 const char* kSweepReformatted = R"({"replicates": {"base_seed": 11, "count": 2},

@@ -51,6 +51,18 @@ inline std::filesystem::path WriteText(const std::filesystem::path& path, const 
   return path;
 }
 
+// A sweep of 40 points x 2 replicates of 20 ms each (about 2 s): long enough to be stopped in
+// the middle, short enough to run again whole.
+inline constexpr const char* kSlowSweepStudy = R"({
+  "name": "slow-sweep", "kind": "sweep",
+  "test": {"name": "analytic", "parameters": {"function": "rosenbrock", "delay_s": 0.02,
+                                              "noise_std": 0.1}},
+  "design": {"variables": [{"name": "x0", "lower": -2.0, "upper": 2.0},
+                           {"name": "x1", "lower": -1.0, "upper": 3.0}]},
+  "sweep": {"method": "latin_hypercube", "points": 40, "seed": 3},
+  "replicates": {"count": 2, "base_seed": 11}
+})";
+
 inline std::string ReadText(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
