@@ -1,8 +1,11 @@
 #include "study/runner/task_runner.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
@@ -25,6 +28,29 @@ TestOutcome RunTask(const ReplicateTask& task) {
       outcome = TestOutcome{};
       outcome.status = EvaluationStatus::kFailed;
       outcome.message = std::string("the test threw: ") + e.what();
+    }
+  }
+  // A figure that is not a number is not a result, whichever test reported it: the replicate
+  // fails with the metrics named, and they are dropped from the outcome (their value is in the
+  // message), so that no mean, best or search sees them and the outcome's exact text form
+  // (ToJson, between MPI ranks) stays numbers. Here, where every run of every test passes,
+  // locally and on MPI ranks alike.
+  std::string not_finite;
+  for (auto it = outcome.metrics.begin(); it != outcome.metrics.end();) {
+    if (std::isfinite(it->second)) {
+      ++it;
+      continue;
+    }
+    not_finite += fmt::format("{}metric '{}' is {}", not_finite.empty() ? "" : ", ", it->first,
+                              std::isnan(it->second) ? "nan" : (it->second > 0 ? "inf" : "-inf"));
+    it = outcome.metrics.erase(it);
+  }
+  if (!not_finite.empty()) {
+    if (outcome.status == EvaluationStatus::kOk) {
+      outcome.status = EvaluationStatus::kFailed;
+      outcome.message = not_finite + (outcome.message.empty() ? "" : "; " + outcome.message);
+    } else {
+      outcome.message += (outcome.message.empty() ? "" : "; ") + not_finite;
     }
   }
   outcome.wall_seconds =

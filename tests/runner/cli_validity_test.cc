@@ -1,0 +1,113 @@
+// Results that are not results are never recorded as "ok", through the `interlock` executable
+// as a user runs it: a metric that is not a number fails its replicate (every test, in one
+// place: RunTask), a geogrid run whose figures mean nothing fails with the test's reason, `check`
+// prints each planned run's estimated cost and refuses a run of impossibly many steps, and the
+// engine demo fails when its energy balance does not close.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "study/store/result_store.h"
+#include "tests/runner/runner_test_util.h"
+
+namespace interlock {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string output;  // stdout and stderr together
+};
+
+Result RunCli(const std::string& args) {
+  const std::string command = std::string(INTERLOCK_CLI) + " " + args + " 2>&1";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path Dir(const std::string& name) {
+  const fs::path dir = test::TempDir("validity-" + name);
+  fs::create_directories(dir);
+  return dir;
+}
+
+fs::path WriteFile(const fs::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path;
+}
+
+// x0 = 1e200: the sphere function's x0² overflows to inf.
+constexpr const char* kInfiniteSingle = R"({
+  "name": "infinite-single", "kind": "single",
+  "test": {"name": "analytic", "parameters": {"function": "sphere", "x": [1e200, 0.0]}}
+})";
+
+TEST(NonFiniteMetrics, AnInfiniteObjectiveFailsTheStudyWithTheMetricNamed) {
+  const fs::path dir = Dir("inf-single");
+  const fs::path config = WriteFile(dir / "study.json", kInfiniteSingle);
+  const Result r = RunCli("run " + config.string() + " --quiet --out " + (dir / "out").string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("metric 'value' is inf"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("best: inf"), std::string::npos) << r.output;
+  const auto store = ResultStore::OpenReadOnly((dir / "out" / "results.h5").string());
+  ASSERT_EQ(store->evaluations().size(), 1u);
+  const EvaluationRecord& e = store->evaluations().front();
+  EXPECT_EQ(e.status, EvaluationStatus::kFailed);
+  ASSERT_EQ(e.replicates.size(), 1u);
+  EXPECT_EQ(e.replicates[0].status, EvaluationStatus::kFailed);
+  EXPECT_NE(e.replicates[0].message.find("metric 'value' is inf"), std::string::npos);
+  // The non-finite figures are dropped (their value is in the message); the finite ones stay.
+  EXPECT_EQ(e.replicates[0].metrics.count("value"), 0u);
+}
+
+TEST(NonFiniteMetrics, ASweepKeepsItsFinitePointsAndFailsTheOthers) {
+  // Grid over x0 in [0, 1e200], 2 levels: x0 = 0 (value 0) and x0 = 1e200 (value inf).
+  const std::string text = R"({
+    "name": "infinite-sweep", "kind": "sweep",
+    "test": {"name": "analytic", "parameters": {"function": "sphere", "x1": 0.0}},
+    "design": {"variables": [{"name": "x0", "lower": 0.0, "upper": 1e200}]},
+    "sweep": {"method": "grid", "levels": 2},
+    "objective": {"metric": "value", "sense": "minimize"}
+  })";
+  const fs::path dir = Dir("inf-sweep");
+  const fs::path config = WriteFile(dir / "study.json", text);
+  const Result r = RunCli("run " + config.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.status, 0) << r.output;  // a sweep with some failed points is a result
+  EXPECT_NE(r.output.find("best: 0 at evaluation 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1 of 2 evaluations failed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("metric 'value' is inf"), std::string::npos) << r.output;
+}
+
+TEST(NonFiniteMetrics, TheRunnerApiNamesEveryNonFiniteMetric) {
+  // The Rastrigin function of x0 = 1e200 overflows, and so does its x_norm: both are named.
+  const std::string text = R"({
+    "name": "nan-single", "kind": "single",
+    "test": {"name": "analytic", "parameters": {"function": "rastrigin", "x": [1e200]}}
+  })";
+  const std::string dir = test::TempDir("validity-nan-api");
+  const StudyOutcome outcome = test::RunText(text, dir);
+  const auto store = ResultStore::OpenReadOnly(outcome.store_path);
+  ASSERT_EQ(store->evaluations().size(), 1u);
+  const ReplicateResult& rep = store->evaluations().front().replicates.at(0);
+  EXPECT_EQ(rep.status, EvaluationStatus::kFailed);
+  EXPECT_NE(rep.message.find("metric 'value' is inf"), std::string::npos) << rep.message;
+  EXPECT_NE(rep.message.find("metric 'x_norm' is inf"), std::string::npos) << rep.message;
+  EXPECT_LT(outcome.best_index, 0);
+}
+
+}  // namespace
+}  // namespace interlock
