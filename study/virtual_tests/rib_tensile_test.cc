@@ -8,6 +8,7 @@
 #include "engine/world.h"
 #include "study/geogrid/tx_patches.h"
 #include "study/virtual_tests/geogrid_specimen.h"
+#include "study/virtual_tests/run_validity.h"
 
 namespace interlock {
 namespace {
@@ -44,13 +45,113 @@ RibTensileOptions Read(const nlohmann::json& p, const std::string& pointer,
   return o;
 }
 
+// The rib in its grips, ready to run (Run() and Estimate() build the same one).
+struct RibScene {
+  World world;
+  std::uint32_t grip_minus = 0, grip_plus = 0;  // geometry indices of the grips
+};
+
+RibScene MakeRibScene(const RibTensileOptions& o) {
+  const GeogridSpecimen& s = o.specimen;
+  const geogrid::GeogridGeometry g = geogrid::GenerateSingleRib(s.product);
+  WorldOptions wo;
+  wo.gravity = {0, 0, 0};  // the rib lies in the grips; its weight is 1e-6 of the load
+  wo.local_damping = o.local_damping;
+  wo.threads = 1;  // tens of spheres: threads would cost more than they save
+  const double half = 0.5 * s.product.rib_length;
+  const double margin = s.product.rib_length;
+  RibScene scene{World(wo, Domain{{-half - margin, -margin, -margin},
+                                  {half + margin, margin, margin},
+                                  {false, false, false}}),
+                 g.minus_x_edge.at(0), g.plus_x_edge.at(0)};
+  World& world = scene.world;
+  const MaterialId material = world.AddMaterial(s.material);
+  std::vector<BodyId> ids;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    SphereSpec spec;
+    spec.position = g.position[i];
+    spec.radius = g.radius[i];
+    spec.material = material;
+    spec.kinematic = i == scene.grip_minus || i == scene.grip_plus;
+    if (i == scene.grip_minus) spec.velocity = {-o.pull_velocity, 0, 0};
+    if (i == scene.grip_plus) spec.velocity = {o.pull_velocity, 0, 0};
+    ids.push_back(world.AddSphere(spec));
+  }
+  const BondTypeId bond_type = world.AddBondType(s.bond);
+  for (const auto& [a, b] : g.bonds) world.AddBond(ids[a], ids[b], bond_type);
+  world.Prepare();
+  return scene;
+}
+
+// Steps of the pull: each grip moves max_strain · gauge / 2 at pull_velocity.
+std::int64_t PullSteps(const RibTensileOptions& o, double dt) {
+  return static_cast<std::int64_t>(
+      std::ceil(o.max_strain * o.gauge_length / (2.0 * o.pull_velocity * dt)));
+}
+
+// Validity (rib_tensile_test.h): the largest speed of a free sphere before the stiffness strain,
+// in units of the grip speed (a quasi-static pull moves none faster than the grips: measured
+// 0.98 of it for the default pull, and below it for pulls of 0.5 to 10 m/s).
+constexpr double kMaxSpeedOverPull = 100.0;
+// A run of more steps than this is refused at check time.
+constexpr double kMaxPullSteps = 1e9;
+// Seconds per sphere-step of a rib run, measured: the default TX190L rib (30 spheres) took
+// 73,895 steps in 0.75 s and a bond_normal_stiffness of 1e16, 3,449,885 steps in 45 s, on one
+// core of the 2-core build machine shared with other builds (3.4e-7 and 4.4e-7 s).
+constexpr double kSecondsPerSphereStep = 4e-7;
+
 }  // namespace
 
 std::vector<ConfigIssue> RibTensileTest::Check(const nlohmann::json& parameters,
                                                const std::string& pointer) const {
   std::vector<ConfigIssue> issues;
-  Read(parameters, pointer, &issues);
+  const RibTensileOptions o = Read(parameters, pointer, &issues);
+  if (!issues.empty()) return issues;
+  try {
+    const RibScene scene = MakeRibScene(o);
+    const double dt = scene.world.time_step();
+    const double steps = static_cast<double>(PullSteps(o, dt));
+    if (steps > kMaxPullSteps) {
+      // The step is set by the stiffest bond (0.2 of its critical step, sqrt(m/k)); the pull's
+      // length by max_strain, gauge_length and pull_velocity.
+      const std::string key =
+          parameters.contains("bond_normal_stiffness")          ? "bond_normal_stiffness"
+          : parameters.contains("bond_normal_stiffness_factor") ? "bond_normal_stiffness_factor"
+                                                                : "pull_velocity";
+      issues.push_back(
+          {pointer + "/" + key, parameters.contains(key) ? parameters.at(key).dump() : "default",
+           fmt::format("makes the pull {:.3g} steps of {:.3g} s (more than {:.0e}, about {:.0f} "
+                       "hours): the time step is 0.2 of the critical step of the stiffest bond; "
+                       "use a softer bond, a larger pull_velocity or a smaller max_strain",
+                       steps, dt, kMaxPullSteps,
+                       steps * scene.world.bodies().size() * kSecondsPerSphereStep / 3600.0)});
+    }
+  } catch (const std::exception& e) {
+    issues.push_back({pointer, parameters.dump(), std::string("the rib cannot be built: ") + e.what()});
+  }
   return issues;
+}
+
+std::vector<std::string> RibTensileTest::Estimates() const {
+  return {"estimated_time_step", "estimated_steps", "estimated_cost"};
+}
+
+std::map<std::string, double> RibTensileTest::Estimate(const nlohmann::json& parameters) const {
+  std::vector<ConfigIssue> issues;
+  const RibTensileOptions o = Read(parameters, "", &issues);
+  if (!issues.empty()) return {};  // an invalid point has no estimate (Check() says why)
+  try {
+    const RibScene scene = MakeRibScene(o);
+    const double dt = scene.world.time_step();
+    const double steps = static_cast<double>(PullSteps(o, dt));
+    const double spheres = static_cast<double>(scene.world.bodies().size());
+    // The whole pull, also with to_failure (an upper bound: the run stops at the first break).
+    return {{"estimated_time_step", dt},
+            {"estimated_steps", steps},
+            {"estimated_cost", steps * spheres * kSecondsPerSphereStep}};
+  } catch (const std::exception&) {
+    return {};
+  }
 }
 
 std::vector<std::string> RibTensileTest::Metrics() const {
@@ -63,38 +164,11 @@ std::vector<std::string> RibTensileTest::Metrics() const {
 TestOutcome RibTensileTest::Run(const nlohmann::json& parameters, std::uint64_t) const {
   const RibTensileOptions o = Read(parameters, "", nullptr);
   const GeogridSpecimen& s = o.specimen;
-  const geogrid::GeogridGeometry g = geogrid::GenerateSingleRib(s.product);
-
-  WorldOptions wo;
-  wo.gravity = {0, 0, 0};  // the rib lies in the grips; its weight is 1e-6 of the load
-  wo.local_damping = o.local_damping;
-  wo.threads = 1;  // tens of spheres: threads would cost more than they save
-  const double half = 0.5 * s.product.rib_length;
-  const double margin = s.product.rib_length;
-  World world(wo, Domain{{-half - margin, -margin, -margin}, {half + margin, margin, margin},
-                         {false, false, false}});
-  const MaterialId material = world.AddMaterial(s.material);
-  std::vector<BodyId> ids;
-  const std::uint32_t grip_minus = g.minus_x_edge.at(0), grip_plus = g.plus_x_edge.at(0);
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    SphereSpec spec;
-    spec.position = g.position[i];
-    spec.radius = g.radius[i];
-    spec.material = material;
-    spec.kinematic = i == grip_minus || i == grip_plus;
-    if (i == grip_minus) spec.velocity = {-o.pull_velocity, 0, 0};
-    if (i == grip_plus) spec.velocity = {o.pull_velocity, 0, 0};
-    ids.push_back(world.AddSphere(spec));
-  }
-  const BondTypeId bond_type = world.AddBondType(s.bond);
-  for (const auto& [a, b] : g.bonds) world.AddBond(ids[a], ids[b], bond_type);
-  world.Prepare();
-
+  RibScene scene = MakeRibScene(o);
+  World& world = scene.world;
   TestOutcome out;
   const double dt = world.time_step();
-  const double max_extension = o.max_strain * o.gauge_length;
-  const auto total_steps =
-      static_cast<std::int64_t>(std::ceil(max_extension / (2.0 * o.pull_velocity * dt)));
+  const std::int64_t total_steps = PullSteps(o, dt);
   const std::int64_t stride = std::max<std::int64_t>(1, total_steps / o.samples);
   const std::size_t bond_count = world.bonds().size();
 
@@ -133,6 +207,32 @@ TestOutcome RibTensileTest::Run(const nlohmann::json& parameters, std::uint64_t)
     }
     // Grips move exactly at their velocity: extension = 2 · one end's displacement.
     const double extension = 2.0 * o.pull_velocity * world.time();
+    if (std::isnan(force_at_target)) {
+      // Validity up to the stiffness strain (rib_tensile_test.h): a bond broken before it, or a
+      // sphere flying about, leaves nothing to measure; the run stops here.
+      RunValidity validity;
+      validity.Require(extension >= target_extension || world.BrokenBondCount() == 0,
+                       fmt::format("{} of {} bonds broke at strain {:.3g}, before the stiffness "
+                                   "strain {}: the stiffness is not measured (bond stiffness {:.3g} "
+                                   "Pa/m against a tensile strength of {:.3g} Pa)",
+                                   world.BrokenBondCount(), bond_count,
+                                   extension / o.gauge_length, o.stiffness_strain,
+                                   s.bond.normal_stiffness, s.bond.tensile_strength));
+      double fastest = 0.0;
+      for (std::size_t i = 0; i < world.bodies().size(); ++i) {
+        if (world.bodies().inv_mass[i] > 0.0) {
+          fastest = std::max(fastest, Norm(world.bodies().velocity[i]));
+        }
+      }
+      validity.Require(fastest <= kMaxSpeedOverPull * o.pull_velocity,
+                       fmt::format("a sphere moves at {:.3g} m/s, more than {} times the grip "
+                                   "speed {} m/s: the rib blew up",
+                                   fastest, kMaxSpeedOverPull, o.pull_velocity));
+      if (!validity.ok()) {
+        validity.ApplyTo(out);
+        return out;
+      }
+    }
     double low = HUGE_VAL, high = -HUGE_VAL;
     for (std::size_t k = 0; k < bond_count; ++k) {
       low = std::min(low, world.bonds().normal_force[k]);

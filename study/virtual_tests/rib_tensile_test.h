@@ -22,6 +22,19 @@
 // strain: near 0 when the pull is quasi-static), bond_normal_stiffness, bond_shear_stiffness
 // [Pa/m], radius_multiplier, sphere_count, steps, time_step [s].
 // Series: force_vs_extension (extension [m], force [N]).
+//
+// Validity (run_validity.h: a run failing one is recorded failed, with the reason):
+//   * no bond broken before the stiffness strain (the run stops at the first sample that finds
+//     one: an over-stiff bond breaks at a strain of strength / stiffness, and a stiffness read
+//     on a broken rib means nothing; 1e16 Pa/m broke 9 of 29 bonds and read 2.6e-6 N/m);
+//   * no free sphere faster than 100 × pull_velocity before the stiffness strain (blow-up).
+//   force_spread is reported, not checked: a fast pull (10 m/s: spread 1.2) still reads the
+//   stiffness of a slow one, the bonds' mean force being that of a chain in series.
+//   The time step is 0.2 of the engine's critical one (not a parameter); the energy balance is
+//   not checked: the grips are kinematic spheres, whose work the engine's ledger does not hold.
+// Check() refuses a pull of more than 1e9 steps (naming the bond stiffness that sets the step).
+// Estimates: estimated_time_step [s], estimated_steps and estimated_cost [s] (steps × spheres ×
+// 4e-7 s, measured on the build machine; an upper bound with to_failure).
 #pragma once
 
 #include "study/virtual_tests/virtual_test.h"
@@ -35,6 +48,8 @@ class RibTensileTest : public VirtualTest {
                                  const std::string& pointer) const override;
   std::vector<std::string> Metrics() const override;
   TestOutcome Run(const nlohmann::json& parameters, std::uint64_t seed) const override;
+  std::vector<std::string> Estimates() const override;
+  std::map<std::string, double> Estimate(const nlohmann::json& parameters) const override;
 };
 
 }  // namespace interlock

@@ -109,5 +109,56 @@ TEST(NonFiniteMetrics, TheRunnerApiNamesEveryNonFiniteMetric) {
   EXPECT_LT(outcome.best_index, 0);
 }
 
+TEST(RunValidity, ARibTooStiffForItsBondsFailsTheStudyWithTheReason) {
+  // Before: exit 0, status ok, stiffness 2.6e-6 N/m with 9 of 29 bonds broken.
+  const fs::path dir = Dir("rib-1e16");
+  const fs::path config = WriteFile(dir / "study.json", R"({
+    "name": "rib-1e16", "kind": "single",
+    "test": {"name": "rib_tensile", "parameters": {"bond_normal_stiffness": 1e16}}
+  })");
+  const Result r = RunCli("run " + config.string() + " --quiet --out " + (dir / "out").string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("invalid run: 9 of 29 bonds broke"), std::string::npos) << r.output;
+  const auto store = ResultStore::OpenReadOnly((dir / "out" / "results.h5").string());
+  ASSERT_EQ(store->evaluations().size(), 1u);
+  EXPECT_EQ(store->evaluations().front().status, EvaluationStatus::kFailed);
+}
+
+TEST(EstimatedCost, CheckPrintsTheCostOfAnOverStiffRib) {
+  // 1e20 Pa/m passes `check` (it is a valid stiffness), but the pull would take 3.4e8 steps:
+  // the planned point's estimated_cost (seconds) says so before anything runs.
+  const fs::path dir = Dir("rib-cost");
+  const fs::path config = WriteFile(dir / "study.json", R"({
+    "name": "rib-cost", "kind": "calibrate",
+    "test": {"name": "rib_tensile", "parameters": {}},
+    "design": {"variables": [
+      {"name": "bond_normal_stiffness", "lower": 1e10, "upper": 1e20, "initial": 1e20}]},
+    "search": {"algorithm": "LN_BOBYQA", "maxeval": 5},
+    "calibrate": {"metric": "stiffness", "target": 451000, "tolerance_rel": 0.01}
+  })");
+  const Result r = RunCli("check " + config.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::size_t header = r.output.find("estimated_cost");
+  ASSERT_NE(header, std::string::npos) << r.output;
+  // The start row: phase, the variable, then the estimates in name order (cost, steps, step).
+  const std::size_t row = r.output.find("  start  1e+20  ", header);
+  ASSERT_NE(row, std::string::npos) << r.output;
+  const double cost = std::stod(r.output.substr(row + std::string("  start  1e+20  ").size()));
+  EXPECT_GT(cost, 3600.0) << r.output;
+}
+
+TEST(EstimatedCost, CheckRefusesARibPullOfMoreThanABillionSteps) {
+  const fs::path dir = Dir("rib-steps");
+  const fs::path config = WriteFile(dir / "study.json", R"({
+    "name": "rib-steps", "kind": "single",
+    "test": {"name": "rib_tensile", "parameters": {"pull_velocity": 1e-6}}
+  })");
+  const Result r = RunCli("check " + config.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("/test/parameters/pull_velocity = 1e-06: makes the pull"),
+            std::string::npos)
+      << r.output;
+}
+
 }  // namespace
 }  // namespace interlock
