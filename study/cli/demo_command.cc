@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <thread>
 
@@ -75,6 +76,14 @@ void RunDefaultStudy(const DemoArgs& a) {
              spec.kind == StudyKind::kOptimize ? "optimization.md" : "summary.md");
 }
 
+// The demonstration's own validity checks. The balance error is the integrator's, and it grows
+// with the square of the time step: measured on one 256-sphere layer poured for 0.1 s, 1.1% of
+// the energy released at 2.5e-6 s (0.075 of the critical step), 4.6% at 1e-5 s (0.30), 14% at
+// 2.5e-5 s (0.75) and 18% at 3e-5 s (0.90). Beyond kMaxBalanceError the ledger's figures are not the run's: exit 1.
+// Beyond kMaxTimeStepFraction of the critical step a warning says so before the run starts.
+constexpr double kMaxBalanceError = 0.05;      // of the energy released
+constexpr double kMaxTimeStepFraction = 0.5;   // of the engine's critical time step
+
 void RunEngineDemo(const DemoArgs& a) {
   PourSceneOptions scene;
   scene.world.threads = a.threads;
@@ -86,7 +95,19 @@ void RunEngineDemo(const DemoArgs& a) {
   fmt::print("Pouring {} spheres (r = 5 mm) into a 0.2 m periodic box: {} steps of {:.3g} s "
              "on {} thread(s)\n",
              world.bodies().size(), steps, world.time_step(), world.thread_count());
-  const double e0 = world.Energy().Total();
+  const double fraction = world.time_step() / world.critical_time_step();
+  const double suggested = 0.075 * world.critical_time_step();  // the default's fraction
+  if (fraction > kMaxTimeStepFraction) {
+    std::fflush(stdout);
+    fmt::print(stderr,
+               "demo: warning: the time step {:.3g} s is {:.2f} of the critical time step {:.3g} "
+               "s (more than {}): the energy balance will not close; use a smaller --time-step "
+               "(e.g. {:.2g})\n",
+               world.time_step(), fraction, world.critical_time_step(), kMaxTimeStepFraction,
+               suggested);
+  }
+  const EnergyReport e0_report = world.Energy();
+  const double e0 = e0_report.Total();
   const auto start = std::chrono::steady_clock::now();
   constexpr int kReports = 6;
   for (int report = 1; report <= kReports; ++report) {
@@ -109,13 +130,27 @@ void RunEngineDemo(const DemoArgs& a) {
              "coordination {:.2f}\n",
              top, SolidFractionInSlab(world, 2 * r, top - 2 * r), 2 * r, top - 2 * r,
              world.CoordinationNumber());
-  // The balance error is the integrator's: it shrinks with the square of the time step.
+  // The balance error is the integrator's: it shrinks with the square of the time step. The
+  // energy released is what the dashpots and friction took, or, while the spheres still fall,
+  // the potential energy they lost (so that a short run is not judged against nothing).
+  const double released = std::max({e.Dissipated(), e0_report.potential - e.potential, 1e-300});
+  const double balance_error = e.Total() - e0;
   fmt::print("Energy: dissipated {:.4f} J (dashpots {:.4f}, friction {:.4f}); balance error "
              "{:.2e} J ({:.2f}% of the energy released)\n",
              e.Dissipated(), e.flows.dashpot_dissipated, e.flows.friction_dissipated,
-             e.Total() - e0, 100.0 * (e.Total() - e0) / std::max(e.Dissipated(), 1e-300));
+             balance_error, 100.0 * balance_error / released);
   fmt::print("Wall time {:.2f} s ({:.3g} particle-steps/s)\n", wall,
              static_cast<double>(world.bodies().size()) * steps / wall);
+  if (!(std::abs(balance_error) <= kMaxBalanceError * released)) {
+    std::fflush(stdout);
+    fmt::print(stderr,
+               "demo: the energy balance error is {:.1f}% of the energy released (at most {:.0f}% "
+               "allowed): the time step {:.3g} s ({:.2f} of the critical step) is too large for "
+               "this bed; rerun with a smaller --time-step (e.g. {:.2g})\n",
+               100.0 * std::abs(balance_error) / released, 100.0 * kMaxBalanceError,
+               world.time_step(), fraction, suggested);
+    throw ExitCode{kExitRunFailed};
+  }
 }
 
 }  // namespace
@@ -140,7 +175,9 @@ void AddDemoCommand(CLI::App& app) {
   demo->add_option("--seconds", args->seconds, "Simulated time (s)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  demo->add_option("--time-step", args->time_step, "Time step (s)")
+  demo->add_option("--time-step", args->time_step,
+                   "Time step (s); above 0.5 of the critical step a warning, and an energy "
+                   "balance error above 5% of the energy released exits 1")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   demo->add_option("--threads", args->threads, "OpenMP threads (0: all)")->capture_default_str();

@@ -160,5 +160,27 @@ TEST(EstimatedCost, CheckRefusesARibPullOfMoreThanABillionSteps) {
       << r.output;
 }
 
+TEST(EngineDemo, ATimeStepNearTheCriticalOneWarnsAndFailsOnTheEnergyBalance) {
+  // 3e-5 s is 0.90 of the pour box's critical step (3.33e-5 s): the balance error is 18% of the
+  // energy released. Before: exit 0, no warning.
+  const Result r = RunCli("demo --engine --layers 1 --seconds 0.05 --time-step 3e-5");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("demo: warning: the time step 3e-05 s is 0.90 of the critical time step"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("demo: the energy balance error is 17.8% of the energy released (at "
+                          "most 5% allowed)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("rerun with a smaller --time-step"), std::string::npos) << r.output;
+}
+
+TEST(EngineDemo, ASmallTimeStepPassesWithoutAWarning) {
+  const Result r = RunCli("demo --engine --layers 1 --seconds 0.02 --time-step 5e-6");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("balance error"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace interlock
