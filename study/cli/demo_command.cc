@@ -79,9 +79,9 @@ void RunDefaultStudy(const DemoArgs& a) {
 // The demonstration's own validity checks. The balance error is the integrator's, and it grows
 // with the square of the time step: measured on one 256-sphere layer poured for 0.1 s, 1.1% of
 // the energy released at 2.5e-6 s (0.075 of the critical step), 4.6% at 1e-5 s (0.30), 14% at
-// 2.5e-5 s (0.75) and 18% at 3e-5 s (0.90). Beyond kMaxBalanceError the ledger's figures are
-// not the run's: exit 1. Beyond kMaxTimeStepFraction of the critical step a warning says so
-// before the run starts.
+// 2.5e-5 s (0.75) and 18% at 3e-5 s (0.90); the default demo (6 layers, 0.3 s), 3.7%. Beyond
+// kMaxBalanceError the ledger's figures are not the run's: exit 1. Beyond kMaxTimeStepFraction
+// of the critical step a warning says so before the run starts.
 constexpr double kMaxBalanceError = 0.05;     // of the energy released
 constexpr double kMaxTimeStepFraction = 0.5;  // of the engine's critical time step
 

@@ -11,6 +11,7 @@
 #include "engine/world.h"
 #include "study/geogrid/tx_patches.h"
 #include "study/virtual_tests/geogrid_specimen.h"
+#include "study/virtual_tests/run_validity.h"
 
 namespace interlock {
 namespace {
@@ -51,7 +52,7 @@ CompressionOptions Read(const nlohmann::json& p, const std::string& pointer,
   o.gravity = r.Boolean("gravity", o.gravity);
   o.local_damping = r.Number("local_damping", o.local_damping, 0.0, 0.99);
   o.mass_scale = r.Positive("mass_scale", o.mass_scale, 1e12);
-  o.time_step_safety = r.Positive("time_step_safety", o.time_step_safety, 1.0);
+  o.time_step_safety = ReadTimeStepFraction(r, "time_step_safety", o.time_step_safety);
   o.samples = r.Integer("samples", o.samples, 1, 100'000);
   o.threads = r.Integer("threads", o.threads, 0, 1024);
   r.RejectUnknownKeys();
@@ -96,6 +97,10 @@ OutOfPlane MeasureOutOfPlane(const Bodies& b, const std::vector<double>& z0_by_i
   return m;
 }
 
+// Seconds per sphere-step, measured: the default push (50,000 steps of the 1,792-sphere 5 × 4
+// TX190L patch) took 15-25 s on one core of the build machine shared with other work.
+constexpr double kSecondsPerSphereStep = 2.2e-7;
+
 }  // namespace
 
 std::vector<ConfigIssue> CompressionTest::Check(const nlohmann::json& parameters,
@@ -103,6 +108,25 @@ std::vector<ConfigIssue> CompressionTest::Check(const nlohmann::json& parameters
   std::vector<ConfigIssue> issues;
   Read(parameters, pointer, &issues);
   return issues;
+}
+
+std::vector<std::string> CompressionTest::Estimates() const {
+  return {"estimated_steps", "estimated_cost"};
+}
+
+std::map<std::string, double> CompressionTest::Estimate(const nlohmann::json& parameters) const {
+  std::vector<ConfigIssue> issues;
+  const CompressionOptions o = Read(parameters, "", &issues);
+  if (!issues.empty()) return {};  // an invalid point has no estimate (Check() says why)
+  try {
+    const geogrid::GeogridGeometry g = geogrid::GenerateFinitePatch(o.specimen.product, o.nx, o.ny);
+    // The push and the hold are counted in steps, whatever the time step.
+    const double steps = static_cast<double>(o.push_steps) + o.hold_steps;
+    return {{"estimated_steps", steps},
+            {"estimated_cost", steps * static_cast<double>(g.size()) * kSecondsPerSphereStep}};
+  } catch (const std::exception&) {
+    return {};
+  }
 }
 
 std::vector<std::string> CompressionTest::Metrics() const {
@@ -213,9 +237,21 @@ TestOutcome CompressionTest::Run(const nlohmann::json& parameters, std::uint64_t
         speed * dt * static_cast<double>(std::min<std::int64_t>(world.step_count(), o.push_steps));
     final_force = reaction();
     peak_force = std::max(peak_force, final_force);
+    const double out_of_plane =
+        MeasureOutOfPlane(world.bodies(), z0_by_id, x0_by_id, free_junction, length).all;
     bulge.x.push_back(moved);
-    bulge.y.push_back(
-        MeasureOutOfPlane(world.bodies(), z0_by_id, x0_by_id, free_junction, length).all);
+    bulge.y.push_back(out_of_plane);
+    if (out_of_plane > length) {
+      // Validity (compression_test.h): an inextensible arch of the whole shortening rises
+      // √(4·L·ΔL)/π, 0.14 L at 5% strain; a sphere a patch length out of plane blew up.
+      RunValidity validity;
+      validity.Require(false, fmt::format("a sphere is {:.3g} m out of plane after a shortening "
+                                          "of {:.3g} m, more than the patch length {:.3g} m: the "
+                                          "patch blew up",
+                                          out_of_plane, moved, length));
+      validity.ApplyTo(out);
+      return out;
+    }
     force.x.push_back(moved);
     force.y.push_back(final_force);
   }

@@ -49,6 +49,17 @@
 // Series: out_of_plane_vs_shortening (shortening [m], max_out_of_plane [m]) and
 // force_vs_shortening (shortening [m], force [N]).
 //
+// Validity (run_validity.h: a run failing one is recorded failed, with the reason):
+//   * no sphere farther out of plane than the patch length L at any sample (an inextensible
+//     arch of the whole shortening rises √(4·L·ΔL)/π, 0.14·L at 5% strain: the patch blew up;
+//     the run stops there);
+//   * time_step_safety at most 0.9 (Check(): the step is that fraction of the critical one).
+//   Broken bonds are a finding here (a patch that buckles may break), reported, not failed; the
+//   energy balance is not checked: the pushed edge is kinematic, and the engine's ledger holds
+//   no work of kinematic spheres.
+// Estimates: estimated_steps (push_steps + hold_steps) and estimated_cost [s] (steps × spheres
+// × 2.2e-7 s, measured on the build machine).
+//
 // Parameters: the GeogridSpecimen keys (geogrid_specimen.h: product, radius_multiplier,
 // bond_normal_stiffness, ...) and
 //   nx, ny            patch size (default 5 × 4: 0.30 m × 0.21 m of TX190L, 1,792 spheres)
@@ -76,6 +87,8 @@ class CompressionTest : public VirtualTest {
                                  const std::string& pointer) const override;
   std::vector<std::string> Metrics() const override;
   TestOutcome Run(const nlohmann::json& parameters, std::uint64_t seed) const override;
+  std::vector<std::string> Estimates() const override;
+  std::map<std::string, double> Estimate(const nlohmann::json& parameters) const override;
 };
 
 }  // namespace interlock

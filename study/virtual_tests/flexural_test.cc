@@ -11,6 +11,7 @@
 #include "engine/world.h"
 #include "study/geogrid/tx_patches.h"
 #include "study/virtual_tests/geogrid_specimen.h"
+#include "study/virtual_tests/run_validity.h"
 
 namespace interlock {
 
@@ -81,7 +82,7 @@ FlexuralOptions Read(const nlohmann::json& p, const std::string& pointer,
   o.kinetic_tolerance = r.Positive("kinetic_tolerance", o.kinetic_tolerance, 1.0);
   o.max_steps_per_stage = r.Integer("max_steps_per_stage", 3'000'000, 100, 2'000'000'000);
   o.mass_scale = r.Positive("mass_scale", o.mass_scale, 1e12);
-  o.time_step_safety = r.Positive("time_step_safety", o.time_step_safety, 1.0);
+  o.time_step_safety = ReadTimeStepFraction(r, "time_step_safety", o.time_step_safety);
   o.gravity = r.Positive("gravity", o.gravity, 1e6);
   o.threads = r.Integer("threads", o.threads, 0, 1024);
   if (o.edge_steps * o.edge_step >= 2.0) {
@@ -133,6 +134,7 @@ struct EdgeStage {
   std::int64_t steps = 0;
   bool converged = false;
   std::size_t broken_bonds = 0;
+  double max_displacement = 0.0;  // largest distance of a sphere from its flat start [m]
   RunStatus status;
 };
 
@@ -227,12 +229,35 @@ EdgeStage RunStage(const FlexuralOptions& o, const Strip& strip, double edge_x) 
   }
   stage.steps = world.step_count();
   stage.broken_bonds = world.BrokenBondCount();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const Vec3 x = world.bodies().position[world.IndexOf(ids[i])];
+    stage.max_displacement = std::max(stage.max_displacement, Norm(x - g.position[i]));
+  }
   const Vec3 tip = world.bodies().position[world.IndexOf(ids[strip.tip])];
   stage.tip_angle = std::atan2(-tip.z, tip.x - edge_x);
   return stage;
 }
 
 constexpr double Degrees(double radians) { return radians * 180.0 / kPi; }
+
+// The stages the run takes: one per edge position that leaves the tip overhanging.
+int StageCount(const FlexuralOptions& o, const Strip& strip) {
+  const double a = o.specimen.product.rib_length;
+  int stages = 0;
+  for (int i = 0; i <= o.edge_steps; ++i) {
+    const double edge_x = a * (1.0 - i * o.edge_step);
+    if (strip.geometry.position[strip.tip].x - edge_x >= kMinOverhang * a) ++stages;
+  }
+  return stages;
+}
+
+// Estimated cost. A stage settles in a number of steps set by the strip's modes, not by the
+// bond stiffness (flexural_test.h): measured 8.2e5 steps for the 3 default stages (λ = 1.14)
+// and 4.8e5 at λ = 5, so 2.7e5 per stage, capped by max_steps_per_stage. Seconds per
+// sphere-step: the λ = 1.14 default run, 8.2e5 steps of 1,537 spheres in 200 s on one shared
+// core of the build machine, 1.6e-7 s.
+constexpr double kTypicalStepsPerStage = 2.7e5;
+constexpr double kSecondsPerSphereStep = 1.6e-7;
 
 }  // namespace
 
@@ -241,6 +266,27 @@ std::vector<ConfigIssue> FlexuralTest::Check(const nlohmann::json& parameters,
   std::vector<ConfigIssue> issues;
   Read(parameters, pointer, &issues);
   return issues;
+}
+
+std::vector<std::string> FlexuralTest::Estimates() const {
+  return {"estimated_steps", "estimated_cost"};
+}
+
+std::map<std::string, double> FlexuralTest::Estimate(const nlohmann::json& parameters) const {
+  std::vector<ConfigIssue> issues;
+  const FlexuralOptions o = Read(parameters, "", &issues);
+  if (!issues.empty()) return {};  // an invalid point has no estimate (Check() says why)
+  try {
+    const Strip strip = MakeStrip(o);
+    const double steps =
+        StageCount(o, strip) *
+        std::min(kTypicalStepsPerStage, static_cast<double>(o.max_steps_per_stage));
+    return {{"estimated_steps", steps},
+            {"estimated_cost",
+             steps * static_cast<double>(strip.geometry.size()) * kSecondsPerSphereStep}};
+  } catch (const std::exception&) {
+    return {};
+  }
 }
 
 std::vector<std::string> FlexuralTest::Metrics() const {
@@ -399,13 +445,20 @@ TestOutcome FlexuralTest::Run(const nlohmann::json& parameters, std::uint64_t) c
                    fmt::format("a stage reached max_steps_per_stage ({}) before settling",
                                o.max_steps_per_stage);
   }
-  if (broken > 0) {
-    out.message += (out.message.empty() ? "" : "; ") +
-                   fmt::format(
-                       "{} bonds broke under the strip's weight: the reading is not a "
-                       "bending one (raise bond_tensile_strength to keep them)",
-                       broken);
+  // Validity (flexural_test.h).
+  RunValidity validity;
+  validity.Require(broken == 0, fmt::format("{} bonds broke under the strip's weight: the "
+                                            "reading is not a bending one (raise "
+                                            "bond_tensile_strength to keep them)",
+                                            broken));
+  for (const EdgeStage& st : stages) {
+    validity.Require(st.max_displacement <= 2.0 * st.overhang,
+                     fmt::format("a sphere moved {:.3g} m in the stage with the edge at x = "
+                                 "{:.3g} m, more than twice its overhang {:.3g} m: the strip "
+                                 "blew up",
+                                 st.max_displacement, st.edge_x, st.overhang));
   }
+  validity.ApplyTo(out);
   out.series.push_back(std::move(angles));
   out.series.push_back(std::move(lengths));
   return out;

@@ -83,6 +83,17 @@
 // geogrid, not a measurement.
 // Series: tip_angle_vs_overhang (overhang [m], angle [°]) and
 // peirce_bending_length_vs_overhang (overhang [m], c [m]).
+//
+// Validity (run_validity.h: a run failing one is recorded failed, with the reason):
+//   * no bond broken in any stage (a strip that broke under its weight is not bending);
+//   * no sphere farther from its flat start than twice its stage's overhang (a hanging strip
+//     cannot get there: the strip blew up);
+//   * time_step_safety at most 0.9 (Check(): the step is that fraction of the critical one).
+//   The energy balance is not checked: kinetic damping zeroes the velocities, which the ledger
+//   does not book. A stage that reached max_steps_per_stage is reported (converged = 0, a note
+//   in the message), not failed: its reading is the strip's shape at that step.
+// Estimates: estimated_steps (2.7e5 per stage, measured, capped by max_steps_per_stage) and
+// estimated_cost [s] (steps × spheres × 1.6e-7 s, measured on the build machine).
 #pragma once
 
 #include "study/virtual_tests/virtual_test.h"
@@ -122,6 +133,8 @@ class FlexuralTest : public VirtualTest {
                                  const std::string& pointer) const override;
   std::vector<std::string> Metrics() const override;
   TestOutcome Run(const nlohmann::json& parameters, std::uint64_t seed) const override;
+  std::vector<std::string> Estimates() const override;
+  std::map<std::string, double> Estimate(const nlohmann::json& parameters) const override;
 };
 
 }  // namespace interlock
