@@ -8,6 +8,7 @@
 #include "study/gradation/packing.h"
 #include "study/virtual_tests/geogrid_specimen.h"
 #include "study/virtual_tests/parameter_reader.h"
+#include "study/virtual_tests/run_validity.h"
 
 namespace interlock {
 namespace {
@@ -154,7 +155,7 @@ CyclicPlateOptions ReadCyclicPlateOptions(const nlohmann::json& p, const std::st
   s.settle_speed = r.Positive("settle_speed", s.settle_speed, 10.0);
   s.max_settle_time = r.Positive("max_settle_time", s.max_settle_time, 1000.0);
   s.max_compaction_time = r.Positive("max_compaction_time", s.max_compaction_time, 1000.0);
-  s.time_step_safety = r.Positive("time_step_safety", s.time_step_safety, 1.0);
+  s.time_step_safety = ReadTimeStepFraction(r, "time_step_safety", s.time_step_safety);
   s.threads = r.Integer("threads", 1, 0, 1024);
 
   cy::PlateTestOptions& l = o.plate;
@@ -187,8 +188,8 @@ CyclicPlateOptions ReadCyclicPlateOptions(const nlohmann::json& p, const std::st
   o.loading_inertia_scale = r.Number("geogrid_loading_inertia_scale", 0.0, 0.0, 1e9);
   o.aggregate_loading_inertia_scale =
       r.Number("aggregate_loading_inertia_scale", o.aggregate_loading_inertia_scale, 1.0, 1e6);
-  o.loading_time_step_safety =
-      r.Number("loading_time_step_safety", o.loading_time_step_safety, 0.0, 1.0);
+  o.loading_time_step_safety = ReadTimeStepFraction(r, "loading_time_step_safety",
+                                                    o.loading_time_step_safety, true);
   o.geogrid_inert_while_loading = r.Boolean("geogrid_inert_while_loading", false);
   if (o.geogrid_inert_while_loading && !s.stabilized) {
     r.Issue("geogrid_inert_while_loading", "true", "needs stabilized = true (there is no geogrid)");

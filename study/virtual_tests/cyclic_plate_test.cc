@@ -16,6 +16,7 @@
 #include "study/gradation/packing.h"
 #include "study/store/sha256.h"
 #include "study/virtual_tests/cyclic_plate_options.h"
+#include "study/virtual_tests/cyclic_plate_validity.h"
 #include "study/virtual_tests/parameter_reader.h"
 
 namespace interlock {
@@ -367,6 +368,10 @@ TestOutcome CyclicPlateTest::Run(const nlohmann::json& parameters, std::uint64_t
       message = t.message;
       out.status = EvaluationStatus::kFailed;
     }
+    // Validity of each case run (cyclic_plate_validity.h); applied once both are in.
+    RunValidity validity;
+    CheckCyclicCase("", o.specimen.layer_thickness, o.plate.stop_force, sp.layer_porosity,
+                    t.cycles, validity);
     if (o.twin && t.ok) {
       cy::SpecimenSpec bare = o.specimen;
       bare.stabilized = false;
@@ -388,6 +393,8 @@ TestOutcome CyclicPlateTest::Run(const nlohmann::json& parameters, std::uint64_t
       out.metrics["preparation_seconds"] += twin.specimen.prepared_wall_seconds;
       out.metrics["layer_porosity_unstabilized"] = twin.specimen.layer_porosity;
       out.metrics["compaction_tries_unstabilized"] = twin.specimen.compaction_tries;
+      CheckCyclicCase("unstabilized twin", bare.layer_thickness, o.plate.stop_force,
+                      twin.specimen.layer_porosity, twin.test.cycles, validity);
       if (!twin.test.ok) {
         message = "unstabilized twin: " + twin.test.message;
         out.status = EvaluationStatus::kFailed;
@@ -403,6 +410,7 @@ TestOutcome CyclicPlateTest::Run(const nlohmann::json& parameters, std::uint64_t
       }
     }
     out.message = message;
+    validity.ApplyTo(out);
   } catch (const InputError& e) {
     out.status = EvaluationStatus::kFailed;
     out.message = e.what();

@@ -83,6 +83,11 @@
 // giroud_han_rut_extrapolated and giroud_han_rut_unstabilized_extrapolated (N = extrapolate_to).
 // Estimates (before running): estimated_particles, estimated_fines, estimated_coarse and the
 // four giroud_han_* figures.
+// Validity (cyclic_plate_validity.h, run_validity.h: a run failing one is recorded failed, with
+// the reason): each case's ruts within ±layer_thickness, its peak plate forces within 10 ×
+// stop_force, its porosity in (0, 1); time_step_safety and loading_time_step_safety at most
+// 0.9 (check time). Estimates: estimated_cost is particles / time step (particle-steps per
+// simulated second, a ranking of designs by run time, not seconds).
 // Series: rut_vs_cycle, rut_unstabilized_vs_cycle (twin), peak_force_vs_cycle,
 // porosity_profile_first, porosity_profile_last (height [m], porosity), porosity_at_geogrid_vs_cycle,
 // bond_max_tension_vs_cycle.

@@ -9,6 +9,7 @@ add_executable(cyclic_tests
   cyclic_plate_estimate_test.cc
   giroud_han_test.cc
   specimen_keys_test.cc
+  cyclic_validity_test.cc
 )
 target_link_libraries(cyclic_tests PRIVATE interlock_study GTest::gtest_main)
 target_compile_definitions(cyclic_tests PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
