@@ -16,6 +16,7 @@
 #include "study/metrics/heap_surface.h"
 #include "study/virtual_tests/clump_scene.h"
 #include "study/virtual_tests/parameter_reader.h"
+#include "study/virtual_tests/run_validity.h"
 
 namespace interlock {
 namespace {
@@ -153,7 +154,7 @@ ReposeOptions Read(const nlohmann::json& p, const std::string& pointer,
   o.settle_energy = r.Positive("settle_energy", o.settle_energy, 1.0);
   o.settle_check = r.Positive("settle_check", o.settle_check, 100.0);
   o.max_settle_time = r.Positive("max_settle_time", o.max_settle_time, 1000.0);
-  o.time_step_safety = r.Positive("time_step_safety", o.time_step_safety, 1.0);
+  o.time_step_safety = ReadTimeStepFraction(r, "time_step_safety", o.time_step_safety);
   o.skin = r.Number("skin", o.skin, 0.0, 10.0);
   o.fit.sectors = r.Integer("sectors", o.fit.sectors, 1, 360);
   o.fit.bin_width = r.Positive("bin_width", 0.25 * o.particle_size, 10.0);
@@ -249,13 +250,80 @@ double KineticEnergy(const Clumps& c, const std::vector<ClumpId>& ids) {
   return e;
 }
 
+// Estimated cost (Estimate): the settling after the last clump landed, typically, and the
+// seconds per body-step of a run (pebbles and floor spheres). Measured on the defaults
+// (peralta-5, 800 clumps, seed 1): pour 3.98 s, 4.98 s simulated (so 0.78 s of settling after
+// the fall), 107,440 steps of 4,822 bodies in 105 s on one core of the build machine shared
+// with other work: 2.0e-7 s per body-step.
+constexpr double kTypicalSettleTime = 0.75;  // [s]
+constexpr double kSecondsPerPebbleStep = 2e-7;
+// A pour of more steps than this is refused at check time (the defaults take 1.1e5).
+constexpr double kMaxPourSteps = 1e9;
+
 }  // namespace
 
 std::vector<ConfigIssue> ReposeTest::Check(const nlohmann::json& parameters,
                                            const std::string& pointer) const {
   std::vector<ConfigIssue> issues;
   Read(parameters, pointer, &issues);
+  if (!issues.empty()) return issues;
+  // A pour of more steps than kMaxPourSteps is refused: the step is set by the contact
+  // stiffness (time_step_safety × sqrt(m/k) of the clump), the pour's length by count and
+  // pour_rate.
+  const std::map<std::string, double> estimate = Estimate(parameters);
+  const auto steps = estimate.find("estimated_steps");
+  if (steps != estimate.end() && steps->second > kMaxPourSteps) {
+    const std::string key = parameters.contains("normal_stiffness") ? "normal_stiffness"
+                            : parameters.contains("count")          ? "count"
+                                                                    : "particle_size";
+    issues.push_back(
+        {pointer + "/" + key, parameters.contains(key) ? parameters.at(key).dump() : "default",
+         fmt::format("makes the pour {:.3g} steps of {:.3g} s (more than {:.0e}, about {:.0f} "
+                     "hours): use softer contacts (normal_stiffness), fewer clumps or larger "
+                     "ones",
+                     steps->second, estimate.at("estimated_time_step"), kMaxPourSteps,
+                     estimate.at("estimated_cost") / 3600.0)});
+  }
   return issues;
+}
+
+std::vector<std::string> ReposeTest::Estimates() const {
+  return {"estimated_time_step", "estimated_steps", "estimated_cost"};
+}
+
+std::map<std::string, double> ReposeTest::Estimate(const nlohmann::json& parameters) const {
+  std::vector<ConfigIssue> issues;
+  const ReposeOptions o = Read(parameters, "", &issues);
+  if (!issues.empty()) return {};  // an invalid point has no estimate (Check() says why)
+  try {
+    const ClumpShape shape = ComputeClumpShape(ToClumpShapeSpec(o.shape, o.mass_rule));
+    const double dt = TimeStep(o, shape);
+    // As Run(): the column's layers leave the outlet at pour_rate, the last clump falls the
+    // hopper height, the heap settles (typically; at most max_settle_time).
+    const double outlet_r = 0.5 * o.outlet_diameter;
+    const PlacementRegion column{{-outlet_r, -outlet_r, 0.0}, {outlet_r, outlet_r, HUGE_VAL},
+                                 outlet_r};
+    const std::size_t per_layer = CellsPerLayer(column, o.cell);
+    const std::size_t layers = (static_cast<std::size_t>(o.count) + per_layer - 1) / per_layer;
+    const double column_speed = o.pour_rate * o.cell / static_cast<double>(per_layer);
+    const double pour_time = static_cast<double>(layers) * o.cell / column_speed;
+    const double fall = (std::sqrt(column_speed * column_speed +
+                                   2.0 * kGravity * (o.hopper_height + o.cell)) -
+                         column_speed) /
+                        kGravity;
+    const double steps =
+        std::ceil((pour_time + fall + std::min(kTypicalSettleTime, o.max_settle_time)) / dt);
+    // The floor: a hexagonal layer over the square of floor_half_width (as Run() lays it).
+    const double spacing = kFloorGap * o.floor_sphere_diameter;
+    const double floor_spheres = 4.0 * o.floor_half_width * o.floor_half_width /
+                                 (spacing * spacing * std::sqrt(3.0) / 2.0);
+    const double bodies = static_cast<double>(o.count) * o.shape.pebbles.size() + floor_spheres;
+    return {{"estimated_time_step", dt},
+            {"estimated_steps", steps},
+            {"estimated_cost", steps * bodies * kSecondsPerPebbleStep}};
+  } catch (const std::exception&) {
+    return {};
+  }
 }
 
 std::vector<std::string> ReposeTest::Metrics() const {
@@ -409,11 +477,29 @@ TestOutcome ReposeTest::Run(const nlohmann::json& parameters, std::uint64_t seed
     const double energy_scale = total_mass * kGravity * o.particle_size;
     TimeSeries energy_series{"kinetic_energy", "time [s]", "kinetic energy [J]", {}, {}};
     double next_sample = 0.0;
+    // Validity (repose_test.h): no clump faster than twice what a fall from the column's top
+    // gives it, checked at every sample.
+    const double speed_limit =
+        2.0 * (column_speed + std::sqrt(2.0 * kGravity * (column_top + margin)));
+    double fastest = 0.0;
     auto sample = [&](bool force) {
       if (!force && world.time() + 0.5 * dt < next_sample) return;
       energy_series.x.push_back(world.time());
       energy_series.y.push_back(KineticEnergy(world.clumps(), released));
       next_sample = world.time() + o.settle_check;
+      for (const ClumpId id : released) {
+        fastest = std::max(fastest, Norm(world.clumps().velocity[id]));
+      }
+    };
+    auto blown_up = [&] {
+      if (fastest <= speed_limit) return false;
+      RunValidity validity;
+      validity.Require(false, fmt::format("a clump moved at {:.3g} m/s at t = {:.4g} s, more than "
+                                          "twice a fall from the column's top ({:.3g} m/s): the "
+                                          "pour blew up",
+                                          fastest, world.time(), 0.5 * speed_limit));
+      validity.ApplyTo(out);
+      return true;
     };
     auto run = [&](std::int64_t steps) -> bool {
       const RunStatus status = world.Run(steps);
@@ -438,6 +524,7 @@ TestOutcome ReposeTest::Run(const nlohmann::json& parameters, std::uint64_t seed
       if (next == order.size()) break;
       if (!run(chunk)) return out;
       sample(false);
+      if (blown_up()) return out;
     }
     const double pour_time = world.time();
     // Fall: the last clump leaves the outlet at column_speed and falls hopper_height.
@@ -450,6 +537,7 @@ TestOutcome ReposeTest::Run(const nlohmann::json& parameters, std::uint64_t seed
     while (world.time() < landed) {
       if (!run(check_steps)) return out;
       sample(false);
+      if (blown_up()) return out;
     }
     // Settle.
     bool settled = false;
@@ -463,8 +551,10 @@ TestOutcome ReposeTest::Run(const nlohmann::json& parameters, std::uint64_t seed
       if (world.time() >= landed + o.max_settle_time) break;
       if (!run(check_steps)) return out;
       sample(false);
+      if (blown_up()) return out;
     }
     sample(true);
+    if (blown_up()) return out;
 
     // The heap's surface from the pebbles (exact positions from each clump's pose).
     const Clumps& c = world.clumps();
@@ -475,6 +565,19 @@ TestOutcome ReposeTest::Run(const nlohmann::json& parameters, std::uint64_t seed
         const std::size_t k = p - c.first_pebble[id];
         pebbles.push_back({c.position[id] + Rotate(c.orientation[id], c.pebble_offset[p]),
                            s.pebbles[k].radius * c.scale[id]});
+      }
+    }
+    // Validity: every clump above the floor plane (one beneath it fell through the floor).
+    {
+      double lowest = HUGE_VAL;
+      for (ClumpId id : ids) lowest = std::min(lowest, c.position[id].z);
+      if (lowest < 0.0) {
+        RunValidity validity;
+        validity.Require(false, fmt::format("a clump's centre is {:.3g} m below the floor plane: "
+                                            "it fell through the floor",
+                                            -lowest));
+        validity.ApplyTo(out);
+        return out;
       }
     }
     HeapFitOptions fit_options = o.fit;
@@ -494,9 +597,21 @@ TestOutcome ReposeTest::Run(const nlohmann::json& parameters, std::uint64_t seed
 
     out.metrics["angle_of_repose_deg"] = fit.angle_deg;
     out.metrics["angle_std_deg"] = fit.angle_std_deg;
-    out.metrics["angle_pooled_deg"] = fit.pooled_angle_deg;
+    // The pooled fit can fail where the sectors' fits did not: its figures are then left out
+    // (a metric that is not a number would fail the run, task_runner.cc), with a note.
+    std::string fit_note;
+    if (std::isfinite(fit.pooled_angle_deg)) {
+      out.metrics["angle_pooled_deg"] = fit.pooled_angle_deg;
+    } else {
+      fit_note = "the pooled flank fit failed: angle_pooled_deg not reported";
+    }
     out.metrics["heap_height"] = fit.height;
-    out.metrics["base_radius"] = fit.base_radius;
+    if (std::isfinite(fit.base_radius)) {
+      out.metrics["base_radius"] = fit.base_radius;
+    } else {
+      fit_note += std::string(fit_note.empty() ? "" : "; ") +
+                  "the pooled flank does not fall outwards: base_radius not reported";
+    }
     out.metrics["sectors_fitted"] = fit.sectors_fitted;
     out.metrics["flank_points"] = fit.flank_points;
     out.metrics["clump_count"] = static_cast<double>(ids.size());
@@ -518,6 +633,7 @@ TestOutcome ReposeTest::Run(const nlohmann::json& parameters, std::uint64_t seed
       out.message = fmt::format("not settled after {} s: kinetic energy {:.3g} of weight × size",
                                 o.max_settle_time, kinetic / energy_scale);
     }
+    if (!fit_note.empty()) out.message += (out.message.empty() ? "" : "; ") + fit_note;
     out.message += (out.message.empty() ? "" : "; ") +
                    fmt::format(
                        "{} floor spheres, {} clumps per column layer, column speed "

@@ -89,6 +89,20 @@
 // settled (1/0), settled_kinetic_energy [J], kinetic_energy_ratio (its ratio to total weight ×
 // particle size), pour_time [s], simulated_time [s], steps, time_step [s].
 // Series: surface_profile (radius [m], height [m]) and kinetic_energy (time [s], energy [J]).
+// angle_pooled_deg and base_radius are left out (with a note) when the pooled fit fails.
+//
+// Validity (run_validity.h: a run failing one is recorded failed, with the reason):
+//   * no clump faster than twice the speed of a fall from the column's top (plus the column's
+//     speed), checked every settle_check: the pour blew up (the run stops there);
+//   * no clump centre below the floor plane at the end (it fell through the floor);
+//   * time_step_safety at most 0.9 (Check(): the step is that fraction of the clump's own
+//     critical step; the engine's pebble-by-pebble limit caps it at 0.99 of that one).
+//   The energy balance is not checked: the ledger costs a few per cent of every step of a run
+//   of minutes, and the anomaly checks and the two above catch a pour that blew up.
+// Check() refuses a pour of more than 1e9 estimated steps (naming normal_stiffness when given).
+// Estimates: estimated_time_step [s], estimated_steps ((pour + fall + 0.75 s of settling, or
+// max_settle_time if shorter) / time step) and estimated_cost [s] (steps × (pebbles + floor
+// spheres) × 2e-7 s, measured on the build machine: 101 s estimated, 105 s run, defaults).
 #pragma once
 
 #include "study/virtual_tests/virtual_test.h"
@@ -102,6 +116,8 @@ class ReposeTest : public VirtualTest {
                                  const std::string& pointer) const override;
   std::vector<std::string> Metrics() const override;
   TestOutcome Run(const nlohmann::json& parameters, std::uint64_t seed) const override;
+  std::vector<std::string> Estimates() const override;
+  std::map<std::string, double> Estimate(const nlohmann::json& parameters) const override;
 };
 
 }  // namespace interlock

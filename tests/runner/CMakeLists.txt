@@ -4,6 +4,7 @@ add_executable(runner_tests
   cli_resume_test.cc
   optimize_stages_test.cc
   cli_validity_test.cc
+  repose_validity_test.cc
 )
 target_link_libraries(runner_tests PRIVATE interlock_study interlock_reports GTest::gtest_main)
 target_compile_definitions(runner_tests PRIVATE INTERLOCK_CLI="$<TARGET_FILE:interlock>"
