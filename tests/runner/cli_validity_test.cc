@@ -56,6 +56,15 @@ constexpr const char* kInfiniteSingle = R"({
   "test": {"name": "analytic", "parameters": {"function": "sphere", "x": [1e200, 0.0]}}
 })";
 
+// A grid over x0 in [0, 1e200], 2 levels: x0 = 0 (value 0) and x0 = 1e200 (value inf).
+constexpr const char* kInfiniteSweep = R"({
+  "name": "infinite-sweep", "kind": "sweep",
+  "test": {"name": "analytic", "parameters": {"function": "sphere", "x1": 0.0}},
+  "design": {"variables": [{"name": "x0", "lower": 0.0, "upper": 1e200}]},
+  "sweep": {"method": "grid", "levels": 2},
+  "objective": {"metric": "value", "sense": "minimize"}
+})";
+
 TEST(NonFiniteMetrics, AnInfiniteObjectiveFailsTheStudyWithTheMetricNamed) {
   const fs::path dir = Dir("inf-single");
   const fs::path config = WriteFile(dir / "study.json", kInfiniteSingle);
@@ -75,21 +84,37 @@ TEST(NonFiniteMetrics, AnInfiniteObjectiveFailsTheStudyWithTheMetricNamed) {
 }
 
 TEST(NonFiniteMetrics, ASweepKeepsItsFinitePointsAndFailsTheOthers) {
-  // Grid over x0 in [0, 1e200], 2 levels: x0 = 0 (value 0) and x0 = 1e200 (value inf).
-  const std::string text = R"({
-    "name": "infinite-sweep", "kind": "sweep",
-    "test": {"name": "analytic", "parameters": {"function": "sphere", "x1": 0.0}},
-    "design": {"variables": [{"name": "x0", "lower": 0.0, "upper": 1e200}]},
-    "sweep": {"method": "grid", "levels": 2},
-    "objective": {"metric": "value", "sense": "minimize"}
-  })";
   const fs::path dir = Dir("inf-sweep");
-  const fs::path config = WriteFile(dir / "study.json", text);
+  const fs::path config = WriteFile(dir / "study.json", kInfiniteSweep);
   const Result r = RunCli("run " + config.string() + " --out " + (dir / "out").string());
   EXPECT_EQ(r.status, 0) << r.output;  // a sweep with some failed points is a result
   EXPECT_NE(r.output.find("best: 0 at evaluation 0"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("1 of 2 evaluations failed"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("metric 'value' is inf"), std::string::npos) << r.output;
+}
+
+TEST(NonFiniteMetrics, UnderMpiTheStudyGoesOnInsteadOfAborting) {
+  // An outcome travels between ranks as JSON, where inf is null: before, rank 0 aborted the
+  // study with "[json.exception.type_error.302] type must be number, but is null".
+  const std::string mpiexec = INTERLOCK_MPIEXEC;
+  if (mpiexec.empty()) GTEST_SKIP() << "MPI was not found at configure time";
+  const fs::path dir = Dir("inf-mpi");
+  const fs::path config = WriteFile(dir / "study.json", kInfiniteSweep);
+  const std::string command = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " +
+                              mpiexec + " --oversubscribe -np 2 " + INTERLOCK_CLI + " run " +
+                              config.string() + " --quiet --out " + (dir / "out").string() +
+                              " 2>&1";
+  Result mpi;
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) mpi.output.append(buf.data(), n);
+  const int status = pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status)) << mpi.output;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << mpi.output;
+  EXPECT_EQ(mpi.output.find("json.exception"), std::string::npos) << mpi.output;
+  EXPECT_NE(mpi.output.find("metric 'value' is inf"), std::string::npos) << mpi.output;
 }
 
 TEST(NonFiniteMetrics, TheRunnerApiNamesEveryNonFiniteMetric) {
