@@ -7,6 +7,10 @@
 // parameters (by JSON pointer), calls Run() once per replicate seed, and stores the outcome.
 // A test's failure is recorded in its outcome, never thrown: one bad run must not take the
 // study down. Parameters the test cannot use are ConfigIssues from Check(), before any run.
+// A run whose figures are not a measurement (a bond broken before the figure is read, a body
+// thrown about, ...) is a failure too, with the reason: each test states its own checks at the
+// top of its header (run_validity.h). A metric that is not a finite number fails its replicate
+// whatever the test (RunTask, task_runner.cc): report only figures that were measured.
 #pragma once
 
 #include <cstdint>
@@ -46,6 +50,11 @@ class VirtualTest {
   // method's prediction): cheap and deterministic, so that a study can evaluate a constraint on
   // them at any point without simulating it (a particle budget refuses a design before it asks
   // for millions of fines). Estimates() names what Estimate() returns; both default to none.
+  // `estimated_cost`, where a test gives one, grows with the run's time and orders a batch's
+  // runs longest first (evaluator.h); `interlock check` prints it. It is seconds (rough, from
+  // the steps and the bodies, calibrated by a measured run) for rib_tensile, flexural_rigidity,
+  // sheet_compression and angle_of_repose, and particles / time step for cyclic_plate (a
+  // constraint of the shipped optimization configs, in those units).
   virtual std::vector<std::string> Estimates() const { return {}; }
   virtual std::map<std::string, double> Estimate(const nlohmann::json& /*parameters*/) const {
     return {};
