@@ -90,8 +90,9 @@ std::int64_t PullSteps(const RibTensileOptions& o, double dt) {
 }
 
 // Validity (rib_tensile_test.h): the largest speed of a free sphere before the stiffness strain,
-// in units of the grip speed (a quasi-static pull moves none faster than the grips: measured
-// 0.98 of it for the default pull, and below it for pulls of 0.5 to 10 m/s).
+// in units of the grip speed (a quasi-static pull moves none faster than the grips: measured at
+// the first sample, the start-up, 0.98 of it for the default pull and below it for pulls of 0.5
+// to 10 m/s).
 constexpr double kMaxSpeedOverPull = 100.0;
 // A run of more steps than this is refused at check time.
 constexpr double kMaxPullSteps = 1e9;
@@ -127,7 +128,8 @@ std::vector<ConfigIssue> RibTensileTest::Check(const nlohmann::json& parameters,
                        steps * scene.world.bodies().size() * kSecondsPerSphereStep / 3600.0)});
     }
   } catch (const std::exception& e) {
-    issues.push_back({pointer, parameters.dump(), std::string("the rib cannot be built: ") + e.what()});
+    issues.push_back(
+        {pointer, parameters.dump(), std::string("the rib cannot be built: ") + e.what()});
   }
   return issues;
 }
@@ -213,8 +215,8 @@ TestOutcome RibTensileTest::Run(const nlohmann::json& parameters, std::uint64_t)
       RunValidity validity;
       validity.Require(extension >= target_extension || world.BrokenBondCount() == 0,
                        fmt::format("{} of {} bonds broke at strain {:.3g}, before the stiffness "
-                                   "strain {}: the stiffness is not measured (bond stiffness {:.3g} "
-                                   "Pa/m against a tensile strength of {:.3g} Pa)",
+                                   "strain {}: the stiffness is not measured (bond stiffness "
+                                   "{:.3g} Pa/m against a tensile strength of {:.3g} Pa)",
                                    world.BrokenBondCount(), bond_count,
                                    extension / o.gauge_length, o.stiffness_strain,
                                    s.bond.normal_stiffness, s.bond.tensile_strength));
