@@ -257,6 +257,9 @@ double KineticEnergy(const Clumps& c, const std::vector<ClumpId>& ids) {
 // with other work: 2.0e-7 s per body-step.
 constexpr double kTypicalSettleTime = 0.75;  // [s]
 constexpr double kSecondsPerPebbleStep = 2e-7;
+// Validity: the largest energy balance error, relative to the energy dissipated (the
+// integrator's error at the impacts; measured 0.046 for the defaults, time_step_safety 0.3).
+constexpr double kMaxEnergyError = 0.25;
 // A pour of more steps than this is refused at check time (the defaults take 1.1e5).
 constexpr double kMaxPourSteps = 1e9;
 
@@ -345,7 +348,8 @@ std::vector<std::string> ReposeTest::Metrics() const {
           "pour_time",
           "simulated_time",
           "steps",
-          "time_step"};
+          "time_step",
+          "energy_balance_error"};
 }
 
 TestOutcome ReposeTest::Run(const nlohmann::json& parameters, std::uint64_t seed) const {
@@ -383,6 +387,7 @@ TestOutcome ReposeTest::Run(const nlohmann::json& parameters, std::uint64_t seed
     wo.time_step = dt;
     wo.skin = o.skin;
     wo.threads = o.threads;
+    wo.track_energy = true;  // for the energy balance (validity); it changes no force
     World world(wo, Domain{{-a - margin, -a - margin, -rf - margin},
                            {a + margin, a + margin, column_top + margin},
                            {false, false, false}});
@@ -471,6 +476,7 @@ TestOutcome ReposeTest::Run(const nlohmann::json& parameters, std::uint64_t seed
     std::vector<ClumpId> released;  // in release order
     released.reserve(ids.size());
     world.Prepare();
+    const EnergyReport energy_start = world.Energy();
 
     double total_mass = 0.0;
     for (ClumpId id : ids) total_mass += world.clumps().mass[id];
@@ -555,6 +561,20 @@ TestOutcome ReposeTest::Run(const nlohmann::json& parameters, std::uint64_t seed
     }
     sample(true);
     if (blown_up()) return out;
+    // The energy balance over the run, relative to the energy the dashpots and friction took
+    // (the clumps' fall, nearly all of it once the heap is at rest).
+    const EnergyReport energy_end = world.Energy();
+    const double energy_error = (energy_end.Total() - energy_start.Total()) /
+                                std::max(energy_end.Dissipated() + energy_end.Kinetic(), 1e-300);
+    if (!(std::abs(energy_error) <= kMaxEnergyError)) {
+      RunValidity validity;
+      validity.Require(false, fmt::format("the energy balance error is {:.3g} of the energy "
+                                          "dissipated (at most {}): the time step is too large "
+                                          "for the contacts (lower time_step_safety)",
+                                          energy_error, kMaxEnergyError));
+      validity.ApplyTo(out);
+      return out;
+    }
 
     // The heap's surface from the pebbles (exact positions from each clump's pose).
     const Clumps& c = world.clumps();
@@ -626,6 +646,7 @@ TestOutcome ReposeTest::Run(const nlohmann::json& parameters, std::uint64_t seed
     out.metrics["simulated_time"] = world.time();
     out.metrics["steps"] = static_cast<double>(world.step_count());
     out.metrics["time_step"] = world.time_step();
+    out.metrics["energy_balance_error"] = energy_error;
     out.series.push_back(
         {"surface_profile", "radius [m]", "height [m]", fit.profile_radius, fit.profile_height});
     out.series.push_back(std::move(energy_series));

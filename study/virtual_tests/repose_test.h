@@ -87,7 +87,8 @@
 // sectors_fitted, flank_points, clump_count, pebbles_per_clump, heap_clumps (clumps whose
 // centre is within 1.2 base radii of the axis), particle_size [m], clump_mass [kg],
 // settled (1/0), settled_kinetic_energy [J], kinetic_energy_ratio (its ratio to total weight ×
-// particle size), pour_time [s], simulated_time [s], steps, time_step [s].
+// particle size), pour_time [s], simulated_time [s], steps, time_step [s],
+// energy_balance_error [-] (see Validity).
 // Series: surface_profile (radius [m], height [m]) and kinetic_energy (time [s], energy [J]).
 // angle_pooled_deg and base_radius are left out (with a note) when the pooled fit fails.
 //
@@ -97,8 +98,12 @@
 //   * no clump centre below the floor plane at the end (it fell through the floor);
 //   * time_step_safety at most 0.9 (Check(): the step is that fraction of the clump's own
 //     critical step; the engine's pebble-by-pebble limit caps it at 0.99 of that one).
-//   The energy balance is not checked: the ledger costs a few per cent of every step of a run
-//   of minutes, and the anomaly checks and the two above catch a pour that blew up.
+//   * the energy balance error (the engine's ledger: kinetic + potential + strain + dissipated
+//     − applied work, start to end) at most 0.25 of the energy dissipated (+ the kinetic energy
+//     left): measured 0.034-0.054 for spheres with rolling resistance, peralta-5 and
+//     peralta-round-11 (the time step at the engine's pebble limit); the metric
+//     energy_balance_error reports it. Tracking the ledger changes no force (the defaults'
+//     angle is bit-identical).
 // Check() refuses a pour of more than 1e9 estimated steps (naming normal_stiffness when given).
 // Estimates: estimated_time_step [s], estimated_steps ((pour + fall + 0.75 s of settling, or
 // max_settle_time if shorter) / time step) and estimated_cost [s] (steps × (pebbles + floor

@@ -1,6 +1,8 @@
-// The angle-of-repose test's check-time validity and its cost estimate (repose_test.h). A real
-// pour takes one to two minutes; these need none.
+// The angle-of-repose test's validity and its cost estimate (repose_test.h): a small real pour
+// for the energy balance, the rest without running.
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "study/virtual_tests/repose_test.h"
 
@@ -45,6 +47,16 @@ TEST(ReposeValidity, CheckRefusesAPourOfMoreThanABillionSteps) {
   EXPECT_EQ(issues[0].pointer, "/test/parameters/normal_stiffness");
   EXPECT_NE(issues[0].rule.find("more than 1e+09"), std::string::npos) << issues[0].rule;
   EXPECT_TRUE(test.Check({{"normal_stiffness", 2e7}}, "/test/parameters").empty());
+}
+
+TEST(ReposeValidity, ASmallPourReportsAClosedEnergyBalance) {
+  // 300 peralta-5 clumps: measured 0.048 of the energy dissipated; the check fails a run above
+  // 0.25.
+  const TestOutcome out = ReposeTest().Run({{"count", 300}}, 1);
+  ASSERT_EQ(out.status, EvaluationStatus::kOk) << out.message;
+  const double error = out.metrics.at("energy_balance_error");
+  EXPECT_GT(std::abs(error), 0.0);  // the ledger was kept
+  EXPECT_LT(std::abs(error), 0.1);
 }
 
 }  // namespace
