@@ -213,11 +213,12 @@ void PrintPlannedPoints(const StudySpec& spec) {
     if (!p.skipped_because.empty()) line += "  skipped: " + p.skipped_because;
     fmt::print("{}\n", line);
   }
-  if (have_cost) {
+  if (const std::unique_ptr<VirtualTest> test = MakeVirtualTest(spec.test.name);
+      have_cost && test) {
     const double runs = static_cast<double>(std::max(1, spec.replicates.count));
-    fmt::print("estimated cost of these points: {:.3g} s per replicate, {:.3g} s for {} "
+    fmt::print("estimated_cost of these points: {:.3g} {} per replicate, {:.3g} for {} "
                "replicate(s) on one core\n",
-               total_cost, total_cost * runs, spec.replicates.count);
+               total_cost, test->EstimatedCostUnit(), total_cost * runs, spec.replicates.count);
   }
 }
 

@@ -105,6 +105,8 @@ class CyclicPlateTest : public VirtualTest {
   std::vector<std::string> Metrics() const override;
   TestOutcome Run(const nlohmann::json& parameters, std::uint64_t seed) const override;
   std::vector<std::string> Estimates() const override;
+  // particles / time step: proportional to a run's time, not a time (virtual_test.h).
+  std::string EstimatedCostUnit() const override { return "particle-steps per simulated second"; }
   std::map<std::string, double> Estimate(const nlohmann::json& parameters) const override;
   std::string MetricUnavailable(const nlohmann::json& parameters,
                                 const std::string& metric) const override;

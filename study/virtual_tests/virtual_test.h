@@ -56,6 +56,8 @@ class VirtualTest {
   // sheet_compression and angle_of_repose, and particles / time step for cyclic_plate (a
   // constraint of the shipped optimization configs, in those units).
   virtual std::vector<std::string> Estimates() const { return {}; }
+  // The unit of `estimated_cost` (what `interlock check` prints beside its total).
+  virtual std::string EstimatedCostUnit() const { return "s"; }
   virtual std::map<std::string, double> Estimate(const nlohmann::json& /*parameters*/) const {
     return {};
   }
