@@ -142,7 +142,7 @@ ReposeOptions Read(const nlohmann::json& p, const std::string& pointer,
   o.floor_friction = r.Number("floor_friction", o.friction, 0.0, 100.0);
   o.wall_friction = r.Number("wall_friction", o.wall_friction, 0.0, 100.0);
   o.normal_stiffness = r.Positive("normal_stiffness", o.normal_stiffness, 1e15);
-  o.shear_stiffness = r.Number("shear_stiffness", 0.5 * o.normal_stiffness, 0.0, 1e15);
+  o.shear_stiffness = r.Positive("shear_stiffness", 0.5 * o.normal_stiffness, 1e15);
   o.normal_damping = r.DampingRatio("normal_damping", o.normal_damping);
   o.shear_damping = r.DampingRatio("shear_damping", o.shear_damping);
   o.rolling_friction = r.Number("rolling_friction", o.rolling_friction, 0.0, 10.0);

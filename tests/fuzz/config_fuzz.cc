@@ -167,7 +167,23 @@ class Mutator {
   // twice.
   void set_file_names(std::vector<std::string> names) { file_names_ = std::move(names); }
 
+  // A number among the test's own parameters set to the edge of a typical range (0, 1, just
+  // below or above 1, tiny, huge): where a test's checks and the engine's are most likely to
+  // disagree (a damping ratio of 1, a shear stiffness of 0).
+  bool MutateTestParameter(json& root) {
+    if (!root.is_object() || !root.contains("test") || !root["test"].is_object()) return false;
+    json& parameters = root["test"]["parameters"];
+    if (!parameters.is_object()) return false;
+    std::vector<json*> numbers;
+    CollectNumbers(parameters, numbers);
+    if (numbers.empty()) return false;
+    static const double edges[] = {0.0, -1.0, 1.0, 0.9999999, 1.0000001, 1e-12, 1e12, 0.5, 2.0};
+    *numbers[Below(numbers.size())] = edges[Below(std::size(edges))];
+    return true;
+  }
+
   void MutateTree(json& root) {
+    if (Chance(0.3) && MutateTestParameter(root)) return;
     json* node = RandomNode(root);
     if (node->is_string() && !file_names_.empty() && Chance(0.3)) {
       *node = file_names_[Below(file_names_.size())];
@@ -244,6 +260,13 @@ class Mutator {
   }
 
  private:
+  static void CollectNumbers(json& node, std::vector<json*>& out) {
+    if (node.is_number()) out.push_back(&node);
+    if (node.is_object() || node.is_array()) {
+      for (json& child : node) CollectNumbers(child, out);
+    }
+  }
+
   static void Collect(json& node, std::vector<json*>& out) {
     out.push_back(&node);
     if (node.is_object() || node.is_array()) {

@@ -190,16 +190,30 @@ TEST(CliInput, AValueOfTenThousandCharactersIsCutInTheMessage) {
   EXPECT_NE(r.output.find("..."), std::string::npos) << r.output.substr(0, 2000);
 }
 
-TEST(CliInput, CheckRefusesTheDampingTheRunWouldRefuse) {
-  const fs::path dir = FreshDir("damping");
-  // The engine refuses a critical-damping ratio of 1 (overdamped); check accepted it.
+TEST(CliInput, CheckRefusesWhatTheEngineWouldRefuseAtRun) {
+  const fs::path dir = FreshDir("engine-rules");
+  // The engine refuses a critical-damping ratio of 1 (overdamped) and a shear stiffness of 0;
+  // check accepted both, and the run then failed on "bad input".
   const fs::path config = WriteText(dir / "s.json", R"({
     "name": "heap", "kind": "single",
-    "test": {"name": "angle_of_repose", "parameters": {"normal_damping": 1.0}}
+    "test": {"name": "angle_of_repose", "parameters": {"normal_damping": 1.0,
+                                                       "shear_stiffness": 0.0}}
   })");
   const CliResult r = RunInterlock("check " + config.string());
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("/test/parameters/normal_damping"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("/test/parameters/shear_stiffness"), std::string::npos) << r.output;
+  const fs::path cyclic = WriteText(dir / "c.json", R"({
+    "name": "plate", "kind": "single",
+    "test": {"name": "cyclic_plate", "parameters": {"aggregate": {"normal_damping": 1.0,
+                                                                  "shear_stiffness": 0.0}}}
+  })");
+  const CliResult c = RunInterlock("check " + cyclic.string());
+  EXPECT_EQ(c.status, 2) << c.output;
+  EXPECT_NE(c.output.find("/test/parameters/aggregate/normal_damping"), std::string::npos)
+      << c.output;
+  EXPECT_NE(c.output.find("/test/parameters/aggregate/shear_stiffness"), std::string::npos)
+      << c.output;
 }
 
 }  // namespace
