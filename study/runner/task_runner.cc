@@ -1,5 +1,7 @@
 #include "study/runner/task_runner.h"
 
+#include "engine/error.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -23,6 +25,11 @@ TestOutcome RunTask(const ReplicateTask& task) {
   } else {
     try {
       outcome = test->Run(task.parameters, task.seed);
+    } catch (const InputError& e) {
+      // The engine refused the scene the test built from checked parameters.
+      outcome = TestOutcome{};
+      outcome.status = EvaluationStatus::kFailed;
+      outcome.message = kBadInputPrefix + std::string(e.what());
     } catch (const std::exception& e) {
       // One run's failure is recorded and the study goes on (DESIGN.md, study/).
       outcome = TestOutcome{};

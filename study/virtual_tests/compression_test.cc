@@ -156,7 +156,7 @@ TestOutcome CompressionTest::Run(const nlohmann::json& parameters, std::uint64_t
     g = geogrid::GenerateFinitePatch(s.product, o.nx, o.ny);
   } catch (const InputError& e) {
     out.status = EvaluationStatus::kFailed;
-    out.message = e.what();
+    out.message = kBadInputPrefix + std::string(e.what());
     return out;
   }
   const double length = o.nx * s.product.rib_length;  // junction centre to junction centre
@@ -197,7 +197,7 @@ TestOutcome CompressionTest::Run(const nlohmann::json& parameters, std::uint64_t
     world.Prepare();
   } catch (const InputError& e) {
     out.status = EvaluationStatus::kFailed;
-    out.message = e.what();
+    out.message = kBadInputPrefix + std::string(e.what());
     return out;
   }
   const double dt = world.time_step();

@@ -413,7 +413,7 @@ TestOutcome CyclicPlateTest::Run(const nlohmann::json& parameters, std::uint64_t
     validity.ApplyTo(out);
   } catch (const InputError& e) {
     out.status = EvaluationStatus::kFailed;
-    out.message = e.what();
+    out.message = kBadInputPrefix + std::string(e.what());
   } catch (const std::exception& e) {
     out.status = EvaluationStatus::kFailed;
     out.message = e.what();

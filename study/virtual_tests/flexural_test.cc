@@ -337,7 +337,7 @@ TestOutcome FlexuralTest::Run(const nlohmann::json& parameters, std::uint64_t) c
     }
   } catch (const InputError& e) {
     out.status = EvaluationStatus::kFailed;
-    out.message = e.what();
+    out.message = kBadInputPrefix + std::string(e.what());
     return out;
   }
   if (stages.empty()) {  // Check() rules this out

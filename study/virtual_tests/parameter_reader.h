@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <string>
 #include <vector>
@@ -108,9 +109,16 @@ class ParameterReader {
 
  private:
   static std::string Range(double lower, double upper, bool open_lower) {
+    // Shortest round-trip spelling, but powers of ten for the large and small bounds a
+    // person reads ("1e+12", not "1000000000000.0").
     auto text = [](double x) {
-      std::string s = nlohmann::json(x).dump();
-      return s;
+      const double magnitude = std::fabs(x);
+      if (magnitude != 0.0 && (magnitude >= 1e6 || magnitude < 1e-4)) {
+        char buffer[32];
+        std::snprintf(buffer, sizeof buffer, "%.6g", x);
+        return std::string(buffer);
+      }
+      return nlohmann::json(x).dump();
     };
     if (std::isinf(upper)) return open_lower ? "must be > " + text(lower) : "must be >= " + text(lower);
     return std::string("must be in ") + (open_lower ? "(" : "[") + text(lower) + ", " + text(upper) +

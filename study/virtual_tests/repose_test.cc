@@ -662,7 +662,7 @@ TestOutcome ReposeTest::Run(const nlohmann::json& parameters, std::uint64_t seed
                        floor_spheres, per_layer, column_speed);
     return out;
   } catch (const InputError& e) {
-    return fail(std::string("bad input: ") + e.what());
+    return fail(kBadInputPrefix + std::string(e.what()));
   } catch (const std::exception& e) {
     return fail(e.what());
   }

@@ -26,6 +26,11 @@
 
 namespace interlock {
 
+// The start of a failed run's message when the engine refused the test's own scene (an
+// InputError): parameters `check` should have refused. The config fuzz target
+// (tests/fuzz/config_fuzz.cc) counts such a run as a check/run disagreement.
+inline constexpr const char* kBadInputPrefix = "bad input: ";
+
 struct TestOutcome {
   EvaluationStatus status = EvaluationStatus::kOk;
   std::string message;                    // why it failed, or notes

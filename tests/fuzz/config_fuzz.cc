@@ -174,11 +174,25 @@ class Mutator {
     if (!root.is_object() || !root.contains("test") || !root["test"].is_object()) return false;
     json& parameters = root["test"]["parameters"];
     if (!parameters.is_object()) return false;
+    static const double edges[] = {0.0, -1.0, 1.0, 0.9999999, 1.0000001, 1e-12, 1e12, 0.5, 2.0};
+    const double edge = edges[Below(std::size(edges))];
+    if (Chance(0.5)) {
+      // A contact or time-step parameter the engine validates, whether or not the config sets
+      // it: into the parameters or one of their objects (the cyclic test's "aggregate").
+      static const char* keys[] = {"normal_damping",   "shear_damping", "shear_stiffness",
+                                   "normal_stiffness", "friction",      "rolling_friction",
+                                   "density",          "time_step",     "time_step_safety"};
+      std::vector<json*> objects = {&parameters};
+      for (auto& [key, value] : parameters.items()) {
+        if (value.is_object()) objects.push_back(&value);
+      }
+      (*objects[Below(objects.size())])[keys[Below(std::size(keys))]] = edge;
+      return true;
+    }
     std::vector<json*> numbers;
     CollectNumbers(parameters, numbers);
     if (numbers.empty()) return false;
-    static const double edges[] = {0.0, -1.0, 1.0, 0.9999999, 1.0000001, 1e-12, 1e12, 0.5, 2.0};
-    *numbers[Below(numbers.size())] = edges[Below(std::size(edges))];
+    *numbers[Below(numbers.size())] = edge;
     return true;
   }
 
