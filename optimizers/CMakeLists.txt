@@ -21,8 +21,16 @@ add_library(interlock_optimizers STATIC
   design_space.cc
   doe.cc
   nlopt_search.cc
+  gaussian_process.cc
+  expected_improvement.cc
+  acquisition_maximizer.cc
+  surrogate_search.cc
+  benchmark_functions.cc
 )
 target_include_directories(interlock_optimizers PUBLIC ${PROJECT_SOURCE_DIR})
 # fmt is public: replicate_stats.h formats its messages inline. NLopt stays private: no
 # public header includes nlopt.hpp.
-target_link_libraries(interlock_optimizers PUBLIC fmt::fmt PRIVATE ${INTERLOCK_NLOPT_TARGET})
+# Eigen: the Gaussian process's Cholesky factorization (private: no public header includes it).
+find_package(Eigen3 REQUIRED NO_MODULE)
+target_link_libraries(interlock_optimizers PUBLIC fmt::fmt PRIVATE ${INTERLOCK_NLOPT_TARGET}
+                      Eigen3::Eigen)

@@ -6,6 +6,9 @@ add_executable(optimizer_tests
   replicate_stats_test.cc
   search_options_test.cc
   nlopt_search_test.cc
+  gaussian_process_test.cc
+  expected_improvement_test.cc
+  surrogate_search_test.cc
 )
 target_link_libraries(optimizer_tests PRIVATE interlock_optimizers GTest::gtest_main)
 gtest_discover_tests(optimizer_tests DISCOVERY_TIMEOUT 60)
