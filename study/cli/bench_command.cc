@@ -12,12 +12,19 @@
 #include <random>
 #include <cmath>
 #include <fstream>
+#include <algorithm>
+#include <cstdio>
+#include <limits>
 #include <string>
 
 #include <unistd.h>
 
 #include <filesystem>
 
+#include "optimizers/benchmark_functions.h"
+#include "optimizers/doe.h"
+#include "optimizers/nlopt_search.h"
+#include "optimizers/surrogate_search.h"
 #include "reports/tables.h"
 #include "study/cli/commands.h"
 #include "study/config/config_file.h"
@@ -235,6 +242,133 @@ void RunStudyBench(int evaluations, const std::string& kind) {
              1e6 * outcome.framework_seconds / std::max<std::int64_t>(1, outcome.evaluations));
 }
 
+
+// `interlock bench search`: today's search protocol against the surrogate search on noisy
+// analytic problems with known minima (docs/benchmarks-search.md). Each (problem, noise,
+// budget, seed) draws its noise from its own generator, shared by both methods' runs.
+namespace search_bench {
+
+using optimizers::BenchmarkFunction;
+
+// Standard normal draws from mt19937_64 by Box–Muller: the same on every standard library.
+class NoisyProblem {
+ public:
+  NoisyProblem(const BenchmarkFunction& f, double noise_sd, std::uint64_t seed)
+      : f_(&f), noise_sd_(noise_sd), rng_(seed) {}
+  double operator()(const std::vector<double>& x) {
+    const double u1 = (static_cast<double>(rng_() >> 11) + 0.5) * 0x1.0p-53;
+    const double u2 = (static_cast<double>(rng_() >> 11) + 0.5) * 0x1.0p-53;
+    return f_->value(x) +
+           noise_sd_ * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  }
+
+ private:
+  const BenchmarkFunction* f_;
+  double noise_sd_;
+  std::mt19937_64 rng_;
+};
+
+// Today's protocol (configs/optimize-tx190l.json): a Latin hypercube, then LN_COBYLA from its
+// best point with initial_step 0.2 and xtol_rel 0.01, every point the mean of 2 replicates,
+// each replicate one evaluation of the budget; the design with the lowest observed mean is the
+// result. The hypercube takes ~40 % of the budget (TX190L: 8 of 16 points).
+std::vector<double> TodaysProtocol(const BenchmarkFunction& f, NoisyProblem& noisy, int budget,
+                                   std::uint64_t seed) {
+  constexpr int kReplicates = 2;
+  const int lhs_points = std::max(2, static_cast<int>(std::lround(0.4 * budget / kReplicates)));
+  const int cobyla_points = (budget - kReplicates * lhs_points) / kReplicates;
+  std::vector<double> best_point;
+  double best_mean = std::numeric_limits<double>::infinity();
+  const auto mean_of_replicates = [&](const std::vector<double>& x) {
+    double sum = 0.0;
+    for (int r = 0; r < kReplicates; ++r) sum += noisy(x);
+    const double mean = sum / kReplicates;
+    if (mean < best_mean) {
+      best_mean = mean;
+      best_point = x;
+    }
+    return mean;
+  };
+  optimizers::LatinHypercubeOptions lhs;
+  lhs.points = lhs_points;
+  lhs.seed = seed;
+  for (const std::vector<double>& x : optimizers::LatinHypercube(f.space, lhs)) {
+    mean_of_replicates(x);
+  }
+  if (cobyla_points > 0) {
+    optimizers::SearchOptions options;
+    options.algorithm = "LN_COBYLA";
+    options.maxeval = cobyla_points;
+    options.initial_step = 0.2;
+    options.xtol_rel = 0.01;
+    const optimizers::NloptSearch search(options);
+    search.Minimize(mean_of_replicates, f.space, best_point);
+  }
+  return best_point;
+}
+
+std::vector<double> Surrogate(const BenchmarkFunction& f, NoisyProblem& noisy, int budget,
+                              std::uint64_t seed) {
+  optimizers::SurrogateSearchOptions options;
+  options.budget = budget;
+  options.seed = seed;
+  optimizers::SurrogateSearch search(f.space, options);
+  return search.Minimize([&noisy](const std::vector<double>& x) { return noisy(x); })
+      .recommendation.point;
+}
+
+// Quantile of sorted values, linear between order statistics (Hyndman & Fan's type 7).
+double Quantile(const std::vector<double>& sorted, double p) {
+  const double h = p * static_cast<double>(sorted.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+void Run(int seeds, const std::vector<int>& budgets) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<BenchmarkFunction> problems = {optimizers::Branin(), optimizers::Hartmann3()};
+  const std::vector<double> noise_levels = {0.02, 0.10};
+  fmt::print("Simple regret f(recommended) - f*, noise-free f, over {} seeds (median [q1, q3])\n\n",
+             seeds);
+  fmt::print("| problem | noise sd / range | budget | today: LHS + COBYLA, 2 replicates | "
+             "surrogate: GP + augmented EI | median ratio |\n");
+  fmt::print("|---|---|---|---|---|---|\n");
+  for (std::size_t p = 0; p < problems.size(); ++p) {
+    const BenchmarkFunction& f = problems[p];
+    for (std::size_t n = 0; n < noise_levels.size(); ++n) {
+      const double noise_sd = noise_levels[n] * f.range;
+      for (int budget : budgets) {
+        std::vector<double> today, surrogate;
+        for (int s = 1; s <= seeds; ++s) {
+          const std::uint64_t noise_seed = (static_cast<std::uint64_t>(p) << 48) ^
+                                           (static_cast<std::uint64_t>(n) << 40) ^
+                                           (static_cast<std::uint64_t>(budget) << 20) ^
+                                           static_cast<std::uint64_t>(s);
+          NoisyProblem noisy_today(f, noise_sd, noise_seed);
+          today.push_back(f.value(TodaysProtocol(f, noisy_today, budget, s)) - f.minimum);
+          NoisyProblem noisy_surrogate(f, noise_sd, noise_seed);
+          surrogate.push_back(f.value(Surrogate(f, noisy_surrogate, budget, s)) - f.minimum);
+        }
+        std::sort(today.begin(), today.end());
+        std::sort(surrogate.begin(), surrogate.end());
+        const double today_median = Quantile(today, 0.5);
+        const double surrogate_median = Quantile(surrogate, 0.5);
+        fmt::print("| {} | {:.0f} % | {} | {:.3g} [{:.3g}, {:.3g}] | {:.3g} [{:.3g}, {:.3g}] | "
+                   "{:.2f} |\n",
+                   f.name, 100.0 * noise_levels[n], budget, today_median, Quantile(today, 0.25),
+                   Quantile(today, 0.75), surrogate_median, Quantile(surrogate, 0.25),
+                   Quantile(surrogate, 0.75),
+                   today_median > 0.0 ? surrogate_median / today_median : 0.0);
+        std::fflush(stdout);
+      }
+    }
+  }
+  fmt::print("\n{:.1f} s\n",
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
+
+}  // namespace search_bench
 }  // namespace
 
 void AddBenchCommand(CLI::App& app) {
@@ -281,6 +415,19 @@ void AddBenchCommand(CLI::App& app) {
       ->check(CLI::IsMember({"optimize", "sweep"}))
       ->capture_default_str();
   study->callback([study_evaluations, study_kind] { RunStudyBench(*study_evaluations, *study_kind); });
+
+  auto search_seeds = std::make_shared<int>(20);
+  auto search_budgets = std::make_shared<std::vector<int>>(std::vector<int>{20, 30, 50});
+  CLI::App* search = bench->add_subcommand(
+      "search", "Today's LHS + COBYLA protocol against the surrogate search on noisy Branin and "
+                "Hartmann-3: simple regret per problem, noise, budget and method");
+  search->add_option("--seeds", *search_seeds, "Seeds per case")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  search->add_option("--budgets", *search_budgets, "Budgets of evaluations")
+      ->check(CLI::Range(4, 1000))
+      ->capture_default_str();
+  search->callback([search_seeds, search_budgets] { search_bench::Run(*search_seeds, *search_budgets); });
 }
 
 }  // namespace interlock::cli

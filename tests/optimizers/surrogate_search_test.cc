@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -36,11 +37,15 @@ class NoisyObjective {
 };
 
 TEST(SurrogateSearch, FindsBraninsOptimumRegionOnASmallNoisyBudget) {
-  // 30 evaluations with noise of 1 % of Branin's range (sd 3.1): the recommended point's true
-  // value is within 1.0 of the minimum 0.398, i.e. in one of the three optimal basins (the
-  // function is above 1.4 on ~97 % of the box). Two seeds.
+  // 30 evaluations with noise of 1 % of Branin's range (sd 3.1), eight seeds. Regions (a 601^2
+  // grid): regret < 0.5 is 1.0 % of the box, regret < 2 is 3.8 %, both made of the three
+  // optimal basins. The median recommendation must lie in the first and every one in the
+  // second. The same 30 evaluations spent on the initial Latin hypercube alone (initial_points
+  // = 30, recommended by the same posterior mean) give a median regret of 1.6 and a worst of
+  // 3.3 on these seeds, so this pins the sequential search, not the model alone.
   const BenchmarkFunction branin = Branin();
-  for (std::uint64_t seed : {1u, 2u}) {
+  std::vector<double> regrets;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     SurrogateSearchOptions options;
     options.budget = 30;
     options.seed = seed;
@@ -50,9 +55,13 @@ TEST(SurrogateSearch, FindsBraninsOptimumRegionOnASmallNoisyBudget) {
         search.Minimize([&objective](const std::vector<double>& x) { return objective(x); });
     EXPECT_EQ(result.values.size(), 30u);
     const double regret = branin.value(result.recommendation.point) - branin.minimum;
-    EXPECT_LT(regret, 1.0) << "seed " << seed << " recommended (" << result.recommendation.point[0]
-                           << ", " << result.recommendation.point[1] << ")";
+    EXPECT_LT(regret, 2.0) << "seed " << seed << ": regret " << regret << " at ("
+                           << result.recommendation.point[0] << ", "
+                           << result.recommendation.point[1] << ")";
+    regrets.push_back(regret);
   }
+  std::sort(regrets.begin(), regrets.end());
+  EXPECT_LT(0.5 * (regrets[3] + regrets[4]), 0.5) << "median regret over 8 seeds";
 }
 
 TEST(SurrogateSearch, RecommendsByPosteriorMeanNotByLowestObservation) {
