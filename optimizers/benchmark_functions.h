@@ -25,12 +25,12 @@ struct BenchmarkFunction {
 // Branin–Hoo on [-5, 10] x [0, 15] (Dixon & Szegő 1978; the form of Forrester, Sóbester & Keane
 // 2008, "Engineering Design via Surrogate Modelling", Appendix A): three global minima of
 // 0.397887, at (-pi, 12.275), (pi, 2.275) and (9.42478, 2.475); its maximum over the box is
-// at the corner (-5, 0), 308.129.
+// at the corner (-5, 0), 308.129, which makes the range 307.731.
 BenchmarkFunction Branin();
 
 // Hartmann-3 on [0, 1]^3 (Dixon & Szegő 1978): one global minimum of -3.86278 at
 // (0.114614, 0.555649, 0.852547), several local minima; its maximum over the box, about
-// -0.00030 (a 101^3 grid), makes the range 3.8625.
+// -0.00004 (computed on a 101^3 grid at construction), makes the range 3.8627.
 BenchmarkFunction Hartmann3();
 
 }  // namespace interlock::optimizers
