@@ -120,6 +120,21 @@ TEST(GaussianProcess, AddObservationKeepsTheHyperparametersAndShrinksTheVariance
   EXPECT_LT(after.variance, 0.1 * before.variance);
 }
 
+TEST(GaussianProcess, ARepeatedPointWithoutNoiseIsFactoredWithJitter) {
+  // Two identical points and a nugget of 1e-300: K_y is singular to rounding, so the plain
+  // Cholesky fails and only the jitter fallback lets the model condition.
+  GpHyperparameters hp;
+  hp.log_length_scales = {std::log(0.3)};
+  hp.log_signal_variance = 0.0;
+  hp.log_noise_variance = std::log(1e-300);
+  GaussianProcess gp;
+  gp.Condition({{0.5}, {0.5}, {0.2}}, {1.0, 1.0, 0.0}, hp);
+  const GpPrediction p = gp.Predict({0.5});
+  EXPECT_NEAR(p.mean, 1.0, 1e-3);
+  EXPECT_TRUE(std::isfinite(p.variance));
+  EXPECT_LT(p.variance, 1e-3);
+}
+
 TEST(GaussianProcess, RefusesBadData) {
   GaussianProcess gp;
   EXPECT_THROW(gp.Fit({}, {}), std::invalid_argument);
