@@ -106,8 +106,8 @@ std::optional<std::vector<double>> MaximizeAcquisition(
   const double min_separation =
       std::pow(static_cast<double>(candidates.size()), -1.0 / static_cast<double>(dimension));
   std::vector<std::vector<double>> starts;
-  for (std::size_t k = 0; k < order.size() && static_cast<int>(starts.size()) < options.local_starts;
-       ++k) {
+  const auto wanted_starts = static_cast<std::size_t>(options.local_starts);
+  for (std::size_t k = 0; k < order.size() && starts.size() < wanted_starts; ++k) {
     const std::vector<double>& c = candidates[feasible_index[order[k]]];
     if (score[order[k]] <= 0.0) break;  // a flat zero criterion gives BOBYQA nothing to climb
     bool distinct = true;

@@ -305,7 +305,9 @@ void GaussianProcess::AddObservation(const std::vector<double>& point, double va
   s->values.push_back(value);
   const auto n = static_cast<Eigen::Index>(s->points.size());
   s->x.conservativeResize(n, Eigen::NoChange);
-  for (std::size_t j = 0; j < point.size(); ++j) s->x(n - 1, static_cast<Eigen::Index>(j)) = point[j];
+  for (std::size_t j = 0; j < point.size(); ++j) {
+    s->x(n - 1, static_cast<Eigen::Index>(j)) = point[j];
+  }
   if (!Update(*s)) {
     throw std::runtime_error(
         "GaussianProcess: the covariance matrix could not be factored even with jitter");

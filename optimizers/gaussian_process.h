@@ -10,12 +10,12 @@
 //  - an anisotropic (ARD) Matérn-5/2 kernel,
 //      k(x, x') = s_f^2 (1 + sqrt(5) r + 5 r^2 / 3) exp(-sqrt(5) r),
 //      r^2 = sum_j (x_j - x'_j)^2 / l_j^2,
-//    R&W eq. 4.17 with the ARD distance of eq. 5.2 (one length scale l_j per input). Matérn-5/2
-//    rather than the squared exponential (R&W eq. 2.31/4.9) because the squared exponential is
-//    infinitely differentiable, a smoothness a DEM response does not have; with few points it
-//    then over-extrapolates and under-states the uncertainty (R&W §4.2.1 quotes Stein 1999 on
-//    this). Matérn-5/2 is twice differentiable, the usual choice in Bayesian optimization
-//    (Snoek, Larochelle & Adams 2012);
+//    R&W eq. 4.17 with the ARD metric M = diag(l)^-2 of eqs. 5.1-5.2 (one length scale l_j
+//    per input). Matérn-5/2 rather than the squared exponential (R&W eq. 4.9) because the
+//    squared exponential is infinitely differentiable, a smoothness a DEM response does not
+//    have; with few points it then over-extrapolates and under-states the uncertainty (R&W
+//    §4.2.1 quotes Stein 1999 on this). Matérn-5/2 is twice differentiable, the usual choice
+//    in Bayesian optimization (Snoek, Larochelle & Adams 2012);
 //  - a nugget s_n^2 for the measurement noise (R&W eq. 2.20), estimated with the rest.
 //
 // Inputs are points of the unit cube [0, 1]^d (the caller maps its DesignSpace with ToUnit), so

@@ -112,7 +112,10 @@ std::vector<std::vector<double>> SurrogateSearch::Ask(int q) {
   const std::size_t d = space_.Dimension();
   const std::function<bool(const std::vector<double>&)> feasible_unit =
       feasible_ ? std::function<bool(const std::vector<double>&)>(
-                      [this](const std::vector<double>& u) { return feasible_(space_.FromUnit(u)); })
+                      // The clipped point: exactly what Ask returns.
+                      [this](const std::vector<double>& u) {
+                        return feasible_(space_.Clip(space_.FromUnit(u)));
+                      })
                 : std::function<bool(const std::vector<double>&)>();
   for (std::size_t k = 0; k < wanted; ++k) {
     const ExpectedImprovementCriterion criterion(model, options_.acquisition);

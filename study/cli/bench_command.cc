@@ -427,7 +427,8 @@ void AddBenchCommand(CLI::App& app) {
   search->add_option("--budgets", *search_budgets, "Budgets of evaluations")
       ->check(CLI::Range(4, 1000))
       ->capture_default_str();
-  search->callback([search_seeds, search_budgets] { search_bench::Run(*search_seeds, *search_budgets); });
+  search->callback(
+      [search_seeds, search_budgets] { search_bench::Run(*search_seeds, *search_budgets); });
 }
 
 }  // namespace interlock::cli
