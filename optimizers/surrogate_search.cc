@@ -195,6 +195,19 @@ SurrogateRecommendation SurrogateSearch::Recommend() const {
   return best;
 }
 
+SurrogateResult SurrogateSearch::Minimize(const Objective& objective, int budget) {
+  if (!values_.empty()) {
+    throw std::logic_error(
+        "SurrogateSearch::Minimize: the budget can only be changed before the first Tell");
+  }
+  SurrogateSearchOptions options = options_;
+  options.budget = budget;
+  options.Validate();
+  options_ = std::move(options);
+  initial_design_ = InitialDesign();
+  return Minimize(objective);
+}
+
 SurrogateResult SurrogateSearch::Minimize(const Objective& objective) {
   while (!done()) {
     const std::vector<std::vector<double>> batch = Ask(options_.batch_size);

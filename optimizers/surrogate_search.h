@@ -126,6 +126,10 @@ class SurrogateSearch {
   // Runs Ask(options.batch_size) / evaluate / Tell until the budget is spent, then recommends.
   // The objective's exceptions reach the caller (what was told before stays told).
   SurrogateResult Minimize(const Objective& objective);
+  // The same with options.budget replaced by `budget` (> 0), which also resizes an automatic
+  // initial design. Only before the first Tell (std::logic_error otherwise: the evaluations
+  // told so far were asked for under the old budget).
+  SurrogateResult Minimize(const Objective& objective, int budget);
 
  private:
   std::vector<std::vector<double>> InitialDesign() const;

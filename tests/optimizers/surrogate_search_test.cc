@@ -163,6 +163,24 @@ TEST(SurrogateSearch, NeverProposesAPointTheFeasibilityTestRejects) {
   EXPECT_GT(rejected, 0);  // the test did reject candidates: the constraint was binding
 }
 
+TEST(SurrogateSearch, MinimizeWithABudgetIsTheSearchWithThatBudget) {
+  const BenchmarkFunction branin = Branin();
+  SurrogateSearchOptions options;  // budget 30
+  SurrogateSearch with_argument(branin.space, options);
+  NoisyObjective first(branin, 3.0, 21);
+  const SurrogateResult a = with_argument.Minimize(
+      [&first](const std::vector<double>& x) { return first(x); }, 12);
+  options.budget = 12;
+  SurrogateSearch with_option(branin.space, options);
+  NoisyObjective second(branin, 3.0, 21);
+  const SurrogateResult b =
+      with_option.Minimize([&second](const std::vector<double>& x) { return second(x); });
+  ASSERT_EQ(a.points.size(), 12u);
+  EXPECT_EQ(a.points, b.points);
+  EXPECT_THROW(with_argument.Minimize([](const std::vector<double>&) { return 0.0; }, 20),
+               std::logic_error);
+}
+
 TEST(SurrogateSearch, RefusesBadOptionsAndData) {
   const BenchmarkFunction branin = Branin();
   SurrogateSearchOptions options;
