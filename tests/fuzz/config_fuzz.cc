@@ -78,6 +78,10 @@ void WriteFile(const fs::path& path, const std::string& text) {
   out << text;
 }
 
+// What a child that could not start the binary prints (the binary missing, or being relinked):
+// the harness's failure, not a finding.
+constexpr const char* kExecFailed = "config_fuzz: exec failed\n";
+
 // Runs `args` with its output to `log`, killing its process group at `deadline_s` (a timeout
 // is then reported, not a failure of the child). Memory is capped at 4 GiB so that a config
 // that makes interlock allocate without bound dies of bad_alloc here instead of taking the
@@ -97,6 +101,7 @@ Outcome Spawn(const std::vector<std::string>& args, const fs::path& log, double 
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     execv(argv[0], argv.data());
+    std::fprintf(stderr, "%s", kExecFailed);
     _exit(127);
   }
   setpgid(pid, pid);
@@ -383,6 +388,10 @@ int main(int argc, char** argv) {
     const std::string name = seed_file.filename().string();
 
     const Outcome check = Spawn({o.interlock, "check", file.string()}, log, 20.0);
+    if (check.status == 127 && check.output == kExecFailed) {
+      std::fprintf(stderr, "config_fuzz: cannot run %s\n", o.interlock.c_str());
+      return 2;
+    }
     if (check.timed_out) {
       report("hang", text, "check of a mutated " + name + " ran past 20 s", check.output);
       continue;
