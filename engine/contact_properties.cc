@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "engine/error.h"
 #include "engine/format.h"
@@ -26,6 +27,11 @@ void ContactProperties::Validate(const std::string& where) const {
   non_negative("shear_damping", shear_damping);
   non_negative("rolling_friction", rolling_friction);
   positive("rolling_stiffness_ratio", rolling_stiffness_ratio);
+  if (shear_rotation != ShearRotation::kProject && shear_rotation != ShearRotation::kRotate) {
+    throw InputError(where + " shear_rotation",
+                     std::to_string(static_cast<int>(shear_rotation)),
+                     "must be kProject (0) or kRotate (1)");
+  }
   if (damping_input == DampingInput::kCriticalRatio) {
     // beta >= 1 is overdamped; PFC accepts it but a contact then never rebounds. Beyond 1 the
     // restitution formula has no meaning, so refuse it rather than silently misbehave.
@@ -60,6 +66,7 @@ LinearCoefficients LinearCoefficients::From(const ContactProperties& p) {
   c.rolling_friction = p.rolling_friction;
   c.rolling_stiffness_per_r2 =
       p.rolling_friction > 0.0 ? p.rolling_stiffness_ratio * p.shear_stiffness : 0.0;
+  c.rotate_shear = p.shear_rotation == ShearRotation::kRotate;
   return c;
 }
 
@@ -78,6 +85,10 @@ ContactProperties MixContactProperties(const ContactProperties& a, const Contact
   // Rolling resistance as friction: the smaller coefficient (a smooth piece rolls on a rough one).
   m.rolling_friction = std::min(a.rolling_friction, b.rolling_friction);
   m.rolling_stiffness_ratio = 0.5 * (a.rolling_stiffness_ratio + b.rolling_stiffness_ratio);
+  // The rotation is a correction of the law, not a material property: asked for by either
+  // material, the pair gets it.
+  m.shear_rotation = a.shear_rotation == ShearRotation::kRotate ? a.shear_rotation
+                                                                 : b.shear_rotation;
   return m;
 }
 

@@ -24,6 +24,19 @@ enum class DampingInput {
   kAbsolute,       // normal_damping / shear_damping are viscous coefficients [N·s/m]
 };
 
+// How the stored shear spring force is carried into the contact plane of the new step, whose
+// normal has turned with the bodies (engine/linear_contact.h, ShearIntoNewPlane, has the
+// formulas and their sources).
+enum class ShearRotation {
+  // Remove the normal component only (the engine's original law): |Fs| shrinks at second order
+  // in the plane's rotation each step, and the spin of the pair about the normal is ignored.
+  kProject = 0,
+  // Rotate into the new plane keeping |Fs| (LIGGGHTS' tangential_history rescaling), then turn
+  // it about the normal by the pair's mean spin, (ω_i + ω_j)/2·n·dt (PFC's twist; Cundall &
+  // Strack 1979). Each step costs a square root and a division more.
+  kRotate = 1,
+};
+
 struct ContactProperties {
   double normal_stiffness = 1.0e6;  // kn [N/m] of the contact (not of one piece)
   double shear_stiffness = 0.5e6;   // ks [N/m]
@@ -40,6 +53,7 @@ struct ContactProperties {
   // the plain linear model.
   double rolling_friction = 0.0;         // μr [-]
   double rolling_stiffness_ratio = 1.0;  // kr / (ks·R̄²) [-] (PFC: 1)
+  ShearRotation shear_rotation = ShearRotation::kProject;  // default: the original projection
 
   // Throws InputError naming `where` (e.g. "material 'gravel'") if a value is out of range.
   void Validate(const std::string& where) const;
@@ -59,6 +73,7 @@ struct LinearCoefficients {
   bool shear_dashpot_off_when_sliding = false;  // modes 2 and 3
   double rolling_friction = 0.0;       // μr [-]; 0: no rolling resistance
   double rolling_stiffness_per_r2 = 0.0;  // kr / R̄² = ratio·ks [N/m]
+  bool rotate_shear = false;  // ShearRotation::kRotate
 
   static LinearCoefficients From(const ContactProperties& p);
   bool uses_effective_mass() const { return cn_per_sqrt_mass != 0.0 || cs_per_sqrt_mass != 0.0; }

@@ -15,8 +15,9 @@ namespace interlock {
 // The coefficients of two contacts, one per lane.
 struct LinearCoefficientsX2 {
   Double2 kn, ks, friction, cn_absolute, cn_per_sqrt_mass, cs_absolute, cs_per_sqrt_mass;
-  Mask2 no_tension, shear_dashpot_off_when_sliding;
+  Mask2 no_tension, shear_dashpot_off_when_sliding, rotate_shear;
   bool uses_effective_mass;  // either lane
+  bool any_rotate_shear;     // either lane
 
   static LinearCoefficientsX2 Pack(const LinearCoefficients& a, const LinearCoefficients& b) {
     const auto flag = [](bool fa, bool fb) { return Mask2{fa ? -1LL : 0LL, fb ? -1LL : 0LL}; };
@@ -29,7 +30,9 @@ struct LinearCoefficientsX2 {
             Double2{a.cs_per_sqrt_mass, b.cs_per_sqrt_mass},
             flag(a.no_tension, b.no_tension),
             flag(a.shear_dashpot_off_when_sliding, b.shear_dashpot_off_when_sliding),
-            a.uses_effective_mass() || b.uses_effective_mass()};
+            flag(a.rotate_shear, b.rotate_shear),
+            a.uses_effective_mass() || b.uses_effective_mass(),
+            a.rotate_shear || b.rotate_shear};
   }
 };
 
@@ -41,9 +44,11 @@ struct ContactDissipationX2 {
   Mask2 sliding;
 };
 
-template <bool kTrackEnergy>
+// kMayRotateShear as in LinearContactForce.
+template <bool kTrackEnergy, bool kMayRotateShear>
 inline Vec3x2 LinearContactForceX2(const LinearCoefficientsX2& c, const Vec3x2& normal,
                                    Double2 overlap, const Vec3x2& relative_velocity,
+                                   const Vec3x2& spin_i, const Vec3x2& spin_j,
                                    Double2 inv_mass_sum, double dt, Vec3x2& shear_force,
                                    ContactDissipationX2* dissipation) {
   const Double2 vn = Dot(relative_velocity, normal);
@@ -52,8 +57,20 @@ inline Vec3x2 LinearContactForceX2(const LinearCoefficientsX2& c, const Vec3x2& 
   // Step 1: normal spring, no tension.
   const Double2 fn_linear = c.kn * overlap;
 
-  // Step 2: old shear force into the current plane, plus the increment ks·v_t·dt.
+  // Step 2: old shear force into the current plane (projected, or rotated keeping |Fs| with the
+  // twist: ShearIntoNewPlane in engine/linear_contact.h, the same operations in the same
+  // order; a lane that projects, or whose turned force is zero, keeps the projection), plus
+  // the increment ks·v_t·dt.
   Vec3x2 fs = shear_force - Dot(shear_force, normal) * normal;
+  if (kMayRotateShear && c.any_rotate_shear) {
+    const Double2 twist = (0.5 * Dot(spin_i + spin_j, normal)) * dt;
+    const Vec3x2 turned = fs + twist * Cross(normal, fs);
+    const Double2 turned_sq = Dot(turned, turned);
+    const Mask2 rotate = c.rotate_shear & (turned_sq > 0.0);
+    // A discarded lane's quotient may be 0/0: it is never selected.
+    const Double2 scale = Sqrt(Dot(shear_force, shear_force) / turned_sq);
+    fs = Select(rotate, scale * turned, fs);
+  }
   fs = fs + (c.ks * dt) * vt;
 
   // Steps 3-5: Coulomb limit. A sliding lane has |Fs|² > limit² ≥ 0, so its |Fs| > 0 and the

@@ -18,10 +18,10 @@ namespace {
 constexpr char kMagic[8] = {'I', 'L', 'S', 'N', 'A', 'P', '\0', '\0'};
 // 3: parallel bonds; 4: clumps; 5: inertia_scale, clump free_dofs; 6: bond bending yield and its
 // dissipation; 7: inert material pairs; 8: rolling resistance (the contact properties' two
-// coefficients, each pair's and wall pair's moment); 9: a guided clump's held velocity. Versions
-// 5 to 8 are still read (the new fields take their defaults), so that specimens prepared before
-// stay usable.
-constexpr std::uint32_t kVersion = 9;
+// coefficients, each pair's and wall pair's moment); 9: a guided clump's held velocity; 10: the
+// contact properties' shear rotation (engine/contact_properties.h). Versions 5 to 9 are still
+// read (the new fields take their defaults), so that specimens prepared before stay usable.
+constexpr std::uint32_t kVersion = 10;
 constexpr std::uint32_t kOldestReadable = 5;
 
 class Writer {
@@ -223,6 +223,7 @@ void ContactFields(IO& io, ContactT& c) {
     io.Field(c.rolling_friction);
     io.Field(c.rolling_stiffness_ratio);
   }
+  if (io.version >= 10) io.Field(c.shear_rotation);
 }
 
 template <typename IO, typename DomainT>

@@ -171,6 +171,8 @@ void World::ResolveContactTables() {
   rolling_enabled_ = false;
   for (const LinearCoefficients& c : pair_table_) rolling_enabled_ |= c.rolling_friction > 0.0;
   for (const LinearCoefficients& c : wall_table_) rolling_enabled_ |= c.rolling_friction > 0.0;
+  rotate_shear_enabled_ = false;
+  for (const LinearCoefficients& c : pair_table_) rotate_shear_enabled_ |= c.rotate_shear;
 }
 
 void World::ComputeTimeStep() {

@@ -237,7 +237,9 @@ class World {
   void StepImpl(RunStatus& status, bool run_on);
   // kRolling: some contact kind has rolling resistance (rolling_enabled_); without it the
   // stages compile to the plain linear model's loop (SIMD lanes, world_contacts.cc).
-  template <bool kTrackEnergy, bool kRolling>
+  // kRotateShear: some pair kind rotates its shear spring (rotate_shear_enabled_,
+  // ShearRotation::kRotate); without it the law has no rotation branch at all.
+  template <bool kTrackEnergy, bool kRolling, bool kRotateShear>
   void ContactStage(RunStatus& status);
   template <bool kTrackEnergy>
   void BondStage();  // world_bond_stage.cc
@@ -274,6 +276,7 @@ class World {
   std::vector<std::uint32_t> bond_order_;
   std::vector<std::size_t> bond_thread_start_;
   bool rolling_enabled_ = false;  // some pair or wall entry has rolling_friction > 0
+  bool rotate_shear_enabled_ = false;  // some pair entry has ShearRotation::kRotate
   NeighborSearch search_;
   bool search_configured_ = false;
   bool rebuild_pending_ = false;  // the domain changed: rebuild at the next Prepare()

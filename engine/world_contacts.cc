@@ -54,7 +54,7 @@ struct ContactOutcome {
 
 }  // namespace
 
-template <bool kTrackEnergy, bool kRolling>
+template <bool kTrackEnergy, bool kRolling, bool kRotateShear>
 void World::ContactStage(RunStatus& status) {
   StageClock clock(times_, Stage::kContacts);
   Bodies& b = state_.bodies;
@@ -127,8 +127,9 @@ void World::ContactStage(RunStatus& status) {
       const Vec3 relative_velocity = v[j] - v[i] - Cross(lever_i * w[i] + lever_j * w[j], normal);
       const LinearCoefficients& c = table[coefficients[k]];
       ContactDissipation increments;
-      out.force = LinearContactForce<kTrackEnergy>(c, normal, overlap, relative_velocity,
-                                                   inv_mass_sum, dt, shear[k], &increments);
+      out.force = LinearContactForce<kTrackEnergy, kRotateShear>(c, normal, overlap, relative_velocity, w[i],
+                                                   w[j], inv_mass_sum, dt, shear[k],
+                                                   &increments);
       // Torques: arm_i × f = lever_i·(n × f); arm_j × (-f) = lever_j·(n × f).
       out.normal_cross = Cross(normal, out.force);
       out.lever_first = lever_i;
@@ -166,17 +167,17 @@ void World::ContactStage(RunStatus& status) {
       if (overlap[1] > overlap_ratio * std::min(ri[1], rj[1])) bad_pair = std::min(bad_pair, k1);
       const Double2 lever_i = ri - 0.5 * overlap;
       const Double2 lever_j = rj - 0.5 * overlap;
-      const Vec3x2 relative_velocity =
-          Vec3x2::Pack(v[j0], v[j1]) - Vec3x2::Pack(v[i0], v[i1]) -
-          Cross(lever_i * Vec3x2::Pack(w[i0], w[i1]) + lever_j * Vec3x2::Pack(w[j0], w[j1]),
-                normal);
+      const Vec3x2 spin_i = Vec3x2::Pack(w[i0], w[i1]);
+      const Vec3x2 spin_j = Vec3x2::Pack(w[j0], w[j1]);
+      const Vec3x2 relative_velocity = Vec3x2::Pack(v[j0], v[j1]) - Vec3x2::Pack(v[i0], v[i1]) -
+                                       Cross(lever_i * spin_i + lever_j * spin_j, normal);
       const LinearCoefficientsX2 c =
           LinearCoefficientsX2::Pack(table[coefficients[k0]], table[coefficients[k1]]);
       Vec3x2 shear_force = Vec3x2::Pack(shear[k0], shear[k1]);
       ContactDissipationX2 increments;
-      const Vec3x2 f = LinearContactForceX2<kTrackEnergy>(c, normal, overlap, relative_velocity,
-                                                          inv_mass_sum, dt, shear_force,
-                                                          &increments);
+      const Vec3x2 f = LinearContactForceX2<kTrackEnergy, kRotateShear>(
+          c, normal, overlap, relative_velocity, spin_i, spin_j, inv_mass_sum, dt, shear_force,
+          &increments);
       const Vec3x2 nf = Cross(normal, f);
       shear[k0] = shear_force.Lane(0);
       shear[k1] = shear_force.Lane(1);
@@ -308,9 +309,13 @@ void World::ContactStage(RunStatus& status) {
   }
 }
 
-template void World::ContactStage<false, false>(RunStatus&);
-template void World::ContactStage<false, true>(RunStatus&);
-template void World::ContactStage<true, false>(RunStatus&);
-template void World::ContactStage<true, true>(RunStatus&);
+template void World::ContactStage<false, false, false>(RunStatus&);
+template void World::ContactStage<false, true, false>(RunStatus&);
+template void World::ContactStage<true, false, false>(RunStatus&);
+template void World::ContactStage<true, true, false>(RunStatus&);
+template void World::ContactStage<false, false, true>(RunStatus&);
+template void World::ContactStage<false, true, true>(RunStatus&);
+template void World::ContactStage<true, false, true>(RunStatus&);
+template void World::ContactStage<true, true, true>(RunStatus&);
 
 }  // namespace interlock

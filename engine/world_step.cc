@@ -119,10 +119,16 @@ void World::StepImpl(RunStatus& status, bool run_on) {
 
 template <bool kTrackEnergy>
 void World::ForceStages(RunStatus& status) {
-  if (rolling_enabled_) {
-    ContactStage<kTrackEnergy, true>(status);
+  if (rotate_shear_enabled_) {
+    if (rolling_enabled_) {
+      ContactStage<kTrackEnergy, true, true>(status);
+    } else {
+      ContactStage<kTrackEnergy, false, true>(status);
+    }
+  } else if (rolling_enabled_) {
+    ContactStage<kTrackEnergy, true, false>(status);
   } else {
-    ContactStage<kTrackEnergy, false>(status);
+    ContactStage<kTrackEnergy, false, false>(status);
   }
   if (!state_.bonds.body_a.empty()) BondStage<kTrackEnergy>();
   if (rolling_enabled_) {
@@ -218,9 +224,11 @@ void World::WallStage() {
       const Vec3 arm = g.contact_point - b.position[i];
       const Vec3 v_body = b.velocity[i] + Cross(b.angular_velocity[i], arm);
       const Vec3 v_wall = state_.walls[w].velocity;
-      const Vec3 f = LinearContactForce<kTrackEnergy>(wall_table_[w], g.normal, g.overlap,
-                                                      v_wall - v_body, b.inv_mass[i], dt,
-                                                      wp.shear[k], &dissipation);
+      // A wall does not spin: the twist is half the body's spin about the normal. The wall
+      // stage is a small share of a step: each contact reads its wall's shear rotation.
+      const Vec3 f = LinearContactForce<kTrackEnergy, true>(
+          wall_table_[w], g.normal, g.overlap, v_wall - v_body, b.angular_velocity[i], Vec3{},
+          b.inv_mass[i], dt, wp.shear[k], &dissipation);
       wp.touching[k] = 1;
       force[i] += f;
       torque[i] += Cross(arm, f);
