@@ -13,6 +13,7 @@ add_executable(engine_tests
   engine/local_damping_test.cc
   engine/bond_break_test.cc
   engine/linear_contact_x2_test.cc
+  engine/shear_rotation_test.cc
   engine/contact_lanes_test.cc
   engine/free_rotation_test.cc
   engine/clump_lanes_test.cc
