@@ -127,9 +127,9 @@ void World::ContactStage(RunStatus& status) {
       const Vec3 relative_velocity = v[j] - v[i] - Cross(lever_i * w[i] + lever_j * w[j], normal);
       const LinearCoefficients& c = table[coefficients[k]];
       ContactDissipation increments;
-      out.force = LinearContactForce<kTrackEnergy, kRotateShear>(c, normal, overlap, relative_velocity, w[i],
-                                                   w[j], inv_mass_sum, dt, shear[k],
-                                                   &increments);
+      out.force = LinearContactForce<kTrackEnergy, kRotateShear>(
+          c, normal, overlap, relative_velocity, w[i], w[j], inv_mass_sum, dt, shear[k],
+          &increments);
       // Torques: arm_i × f = lever_i·(n × f); arm_j × (-f) = lever_j·(n × f).
       out.normal_cross = Cross(normal, out.force);
       out.lever_first = lever_i;
