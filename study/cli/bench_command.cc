@@ -39,6 +39,7 @@ struct BenchArgs {
   std::uint64_t seed = 1;
   int clump_pebbles = 0;
   std::int64_t settle_steps = 0;
+  std::string shear_rotation = "project";
 };
 
 struct BenchResult {
@@ -165,6 +166,8 @@ void RunBench(const BenchArgs& a) {
   scene.world.skin = a.skin;
   scene.world.hierarchical_grid = !a.single_grid;
   scene.world.spatial_sort = !a.no_sort;
+  scene.shear_rotation =
+      a.shear_rotation == "rotate" ? ShearRotation::kRotate : ShearRotation::kProject;
   if (a.clump_pebbles > 0) {
     RunClumpBench(a, positions, scene);
     return;
@@ -268,6 +271,11 @@ void AddBenchCommand(CLI::App& app) {
                  "One cell grid sized by the largest sphere instead of the hierarchy");
   pour->add_flag("--no-sort", args->no_sort, "Do not reorder spheres spatially");
   pour->add_option("--seed", args->seed, "Seed of the polydisperse bed's small spheres")->capture_default_str();
+  pour->add_option("--shear-rotation", args->shear_rotation,
+                   "How contacts carry the shear spring into the turned contact plane: project "
+                   "(the protocol's) or rotate (keep |Fs|, plus the twist; docs/shear-rotation.md)")
+      ->check(CLI::IsMember({"project", "rotate"}))
+      ->capture_default_str();
   pour->callback([args] { RunBench(*args); });
 
   auto study_evaluations = std::make_shared<int>(1000);

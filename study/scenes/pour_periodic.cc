@@ -53,6 +53,7 @@ World MakePourScene(const std::vector<Vec3>& positions, const std::vector<double
   contact.friction = 0.5;
   // LIGGGHTS' hooke model lets the dashpot pull (no tension clipping): PFC dashpot mode 0.
   contact.dashpot_mode = DashpotMode::kFull;
+  contact.shear_rotation = options.shear_rotation;
   if (options.absolute_damping) {
     contact.damping_input = DampingInput::kAbsolute;
     contact.normal_damping = 11.35;

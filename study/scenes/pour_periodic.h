@@ -24,6 +24,9 @@ struct PourSceneOptions {
   // critical-damping ratio 0.2155 of a sphere pair (false; needed when sizes differ, since an
   // absolute coefficient over-damps small spheres).
   bool absolute_damping = true;
+  // How the contacts carry their shear spring (engine/contact_properties.h): the protocol's
+  // projection by default.
+  ShearRotation shear_rotation = ShearRotation::kProject;
   WorldOptions world;           // threads, skin, grid and sorting choices
 };
 
