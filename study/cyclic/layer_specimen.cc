@@ -44,6 +44,7 @@ ContactProperties AggregateContactProperties(const AggregateContact& a, double f
   c.shear_stiffness = a.shear_stiffness;
   c.friction = friction;
   c.normal_damping = a.normal_damping;
+  c.shear_rotation = a.shear_rotation;
   return c;
 }
 
@@ -99,6 +100,7 @@ World MakeWorld(const SpecimenSpec& spec) {
   subgrade.contact.shear_stiffness = spec.subgrade_stiffness;
   subgrade.contact.friction = spec.subgrade_friction;
   subgrade.contact.normal_damping = spec.aggregate.normal_damping;
+  subgrade.contact.shear_rotation = spec.aggregate.shear_rotation;
   world.AddWall(subgrade);
   return world;
 }

@@ -92,6 +92,10 @@ struct AggregateContact {
   // thesis's linear model. Like `friction`, it is switched on with the aggregate's friction
   // before the final settling: the lifts are poured and compacted without it.
   double rolling_friction = 0.0;    // μr [-]
+  // How every contact the stone makes (with stone, geogrid, steel and the subgrade) carries its
+  // shear spring into the turned contact plane, from the first lift on (docs/shear-rotation.md):
+  // kProject (default) the engine's original projection, kRotate keeping |Fs| with the twist.
+  ShearRotation shear_rotation = ShearRotation::kProject;
 };
 
 struct SpecimenSpec {

@@ -29,6 +29,12 @@ std::string ThreadsKey(const SpecimenSpec& s) {
   return threads == 1 ? std::string() : fmt::format("|threads {}", threads);
 }
 
+// Every lift is poured with the aggregate's shear rotation. Appended only for kRotate, so that
+// specimens prepared with the original projection keep their keys.
+std::string ShearRotationKey(const SpecimenSpec& s) {
+  return s.aggregate.shear_rotation == ShearRotation::kRotate ? "|shear rotate" : "";
+}
+
 }  // namespace
 
 std::string SpecimenBaseKey(const SpecimenSpec& s, std::uint64_t seed) {
@@ -41,7 +47,8 @@ std::string SpecimenBaseKey(const SpecimenSpec& s, std::uint64_t seed) {
       Hex(a.shear_stiffness), Hex(a.friction), Hex(a.normal_damping), Hex(s.subgrade_stiffness),
       Hex(s.subgrade_friction), Hex(s.preparation_friction), Hex(s.preparation_damping),
       Hex(s.pour_solid_fraction), Hex(s.surcharge_pressure), Hex(s.settle_speed),
-      Hex(s.max_settle_time), Hex(s.time_step_safety), seed) + SieveKey(s) + ThreadsKey(s);
+      Hex(s.max_settle_time), Hex(s.time_step_safety), seed) + SieveKey(s) + ThreadsKey(s) +
+      ShearRotationKey(s);
 }
 
 std::string PreparedSpecimenKey(const SpecimenSpec& s, std::uint64_t seed) {

@@ -143,6 +143,11 @@ CyclicPlateOptions ReadCyclicPlateOptions(const nlohmann::json& p, const std::st
     c.friction = a.Number("friction", c.friction, 0.0, 10.0);
     c.normal_damping = a.DampingRatio("normal_damping", c.normal_damping);
     c.rolling_friction = a.Number("rolling_friction", c.rolling_friction, 0.0, 10.0);
+    const std::string rotation = a.String("shear_rotation", "project");
+    if (rotation != "project" && rotation != "rotate") {
+      a.Issue("shear_rotation", "\"" + rotation + "\"", "must be \"project\" or \"rotate\"");
+    }
+    c.shear_rotation = rotation == "rotate" ? ShearRotation::kRotate : ShearRotation::kProject;
     a.RejectUnknownKeys();
   }
   r.Allow("aggregate");

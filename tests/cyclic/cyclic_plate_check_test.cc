@@ -71,6 +71,12 @@ TEST(CyclicPlateCheck, UnknownKeysAndNestedObjects) {
   EXPECT_TRUE(Names(CheckOf({{"aggregate", {{"rolling_friction", -0.1}}}}),
                     "/test/parameters/aggregate/rolling_friction", "must be in"));
   EXPECT_TRUE(CheckOf({{"aggregate", {{"rolling_friction", 0.3}}}}).empty());
+  EXPECT_TRUE(Names(CheckOf({{"aggregate", {{"shear_rotation", "twist"}}}}),
+                    "/test/parameters/aggregate/shear_rotation", "\"project\" or \"rotate\""));
+  EXPECT_TRUE(Names(CheckOf({{"aggregate", {{"shear_rotation", 1}}}}),
+                    "/test/parameters/aggregate/shear_rotation", "must be a string"));
+  EXPECT_TRUE(CheckOf({{"aggregate", {{"shear_rotation", "rotate"}}}}).empty());
+  EXPECT_TRUE(CheckOf({{"aggregate", {{"shear_rotation", "project"}}}}).empty());
   EXPECT_TRUE(Names(CheckOf({{"geogrid", {{"product", "TX190"}}}}),
                     "/test/parameters/geogrid/product", "TX190L"));
 }

@@ -86,6 +86,7 @@ TEST(SpecimenKeys, EveryParameterAndTheSeedChangeTheKey) {
   EXPECT_TRUE(changed([](SpecimenSpec& s) { s.porosity_tolerance = 0.02; }));
   EXPECT_TRUE(changed([](SpecimenSpec& s) { s.compaction_porosity = 0.36; }));
   EXPECT_TRUE(changed([](SpecimenSpec& s) { s.aggregate.rolling_friction = 0.2; }));
+  EXPECT_TRUE(changed([](SpecimenSpec& s) { s.aggregate.shear_rotation = ShearRotation::kRotate; }));
   EXPECT_TRUE(changed([](SpecimenSpec& s) { s.geogrid.bond.moment_contribution = 0.5; }));
   EXPECT_TRUE(changed([](SpecimenSpec& s) {
     gradation::SieveTable t;
