@@ -52,6 +52,7 @@ add_library(interlock_study
   runner/progress.cc
   runner/study_design.cc
   runner/study_runner.cc
+  runner/surrogate_stage.cc
   runner/task_runner.cc
   runner/mpi_session.cc
 )

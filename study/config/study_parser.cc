@@ -293,7 +293,7 @@ std::string AlgorithmRule(const std::string& name) {
   std::string rule = "unknown NLopt algorithm (known:";
   const std::vector<std::string> names = NloptAlgorithmNames();
   for (const std::string& known : names) rule += " " + known;
-  rule += ")";
+  rule += "; or gp_ei, Interlock's Gaussian-process search)";
   const std::string closest = ClosestName(name, names);
   if (!closest.empty()) rule += "; did you mean \"" + closest + "\"?";
   return rule;
@@ -312,14 +312,38 @@ SearchSpec ParseSearch(const json& object, const DesignSpec& design,
   search.initial_step = r.OptionalDouble("initial_step");
   search.population = r.Int("population", search.population);
   search.seed = r.Seed("seed", search.seed);
+  search.batch = r.Int("batch", search.batch);
+  search.acquisition = r.String("acquisition", search.acquisition);
   if (r.Has("initial_design")) {
     Reader d(r.Get("initial_design"), r.At("initial_design"), issues);
     search.initial_design.points = d.Int("points", 0);
     search.initial_design.feasible_only = d.Bool("feasible_only", false);
   }
 
-  const NloptAlgorithmInfo* info = FindNloptAlgorithm(search.algorithm);
-  if (info == nullptr) {
+  const bool surrogate = UsesSurrogateSearch(search);
+  if (surrogate) {
+    // NLopt's stopping rules and step sizes mean nothing to it: refused, not silently ignored.
+    for (const char* key :
+         {"local_algorithm", "maxtime_s", "xtol_rel", "ftol_rel", "initial_step", "population"}) {
+      if (r.Has(key)) {
+        issues.push_back({r.At(key), CompactJson(r.Get(key)),
+                          std::string("not used by gp_ei (it reads maxeval, seed, batch, "
+                                      "acquisition, initial_design and constraints)")});
+      }
+    }
+  } else {
+    for (const char* key : {"batch", "acquisition"}) {
+      if (r.Has(key)) {
+        issues.push_back({r.At(key), CompactJson(r.Get(key)),
+                          "only used by algorithm \"gp_ei\" (an NLopt search proposes one "
+                          "point at a time)"});
+      }
+    }
+  }
+  const NloptAlgorithmInfo* info = surrogate ? nullptr : FindNloptAlgorithm(search.algorithm);
+  if (surrogate) {
+    // Checked above; the NLopt rules below do not apply.
+  } else if (info == nullptr) {
     issues.push_back(
         {r.At("algorithm"), CompactJson(search.algorithm), AlgorithmRule(search.algorithm)});
   } else if (info->needs_local && search.local_algorithm.empty()) {
@@ -372,7 +396,8 @@ SearchSpec ParseSearch(const json& object, const DesignSpec& design,
     if (design.variables[i].kind != VariableKind::kContinuous) {
       issues.push_back({ChildPointer("/design/variables", i) + "/kind",
                         CompactJson(ToString(design.variables[i].kind)),
-                        "only continuous variables can be searched with NLopt; integer and "
+                        std::string("only continuous variables can be searched with ") +
+                            (surrogate ? "gp_ei" : "NLopt") + "; integer and "
                         "categorical variables are for sweeps"});
     }
   }
@@ -484,6 +509,11 @@ StudySpec ParseStudy(const json& document, std::vector<ConfigIssue>& issues) {
   if (spec.kind == StudyKind::kSweep) spec.sweep = ParseSweep(document.at("sweep"), issues);
   if (spec.kind == StudyKind::kOptimize || spec.kind == StudyKind::kCalibrate) {
     spec.search = ParseSearch(document.at("search"), spec.design, issues);
+    if (spec.kind == StudyKind::kCalibrate && UsesSurrogateSearch(spec.search)) {
+      issues.push_back({"/search/algorithm", CompactJson(spec.search.algorithm),
+                        "is for kind \"optimize\"; a calibration stops at its target, which "
+                        "an NLopt algorithm does (e.g. \"LN_BOBYQA\")"});
+    }
   }
   if (document.contains("objective") && spec.kind != StudyKind::kCalibrate) {
     Reader o(document.at("objective"), "/objective", issues);

@@ -65,9 +65,15 @@ struct InitialDesignSpec {
   bool feasible_only = false;
 };
 
-// NLopt search options; zeros mean "not set" exactly as NLopt treats them.
+// The algorithm name of Interlock's own noise-aware search (optimizers/surrogate_search.h:
+// a Gaussian process and expected improvement) rather than an NLopt one.
+inline constexpr const char* kSurrogateAlgorithm = "gp_ei";
+
+// Search options. NLopt's: zeros mean "not set" exactly as NLopt treats them. The gp_ei search
+// reads only maxeval, seed, initial_design, constraints (pre-run ones only), batch and
+// acquisition; the parser refuses the others for it.
 struct SearchSpec {
-  std::string algorithm;               // NLopt name, e.g. "LN_COBYLA"
+  std::string algorithm;               // NLopt name, e.g. "LN_COBYLA", or "gp_ei"
   std::string local_algorithm;         // for G_MLSL, G_MLSL_LDS, AUGLAG(_EQ); else ""
   int maxeval = 100;                   // >= 1 evaluations (each one a full set of replicates)
   double maxtime_s = 0.0;              // wall-clock limit [s]; 0: none
@@ -75,10 +81,17 @@ struct SearchSpec {
   double ftol_rel = 0.0;               // relative tolerance on the objective; 0: off
   std::optional<double> initial_step;  // fraction of each variable's range; absent: NLopt's
   int population = 0;                  // stochastic global algorithms; 0: NLopt's default
-  std::uint64_t seed = 1;              // nlopt_srand
+  std::uint64_t seed = 1;              // nlopt_srand; gp_ei: its designs and acquisitions
+  // gp_ei: points proposed per round and evaluated as one batch (>= 1). A fixed number, not
+  // the number of workers, so that a study proposes the same points on every machine; set it
+  // to the --jobs or MPI workers available to keep them busy.
+  int batch = 1;
+  std::string acquisition = "augmented_ei";  // gp_ei: "augmented_ei" (noise-aware) or "ei"
   InitialDesignSpec initial_design;
   std::vector<ConstraintSpec> constraints;
 };
+
+inline bool UsesSurrogateSearch(const SearchSpec& s) { return s.algorithm == kSurrogateAlgorithm; }
 
 // A named design point the confirmation stage also runs (the thesis's BM50 and BM70), so that
 // the report sets the best design beside known gradations at the same fidelity.

@@ -17,6 +17,7 @@
 #include "study/runner/prerun_constraints.h"
 #include "study/runner/progress.h"
 #include "study/runner/study_design.h"
+#include "study/runner/surrogate_stage.h"
 #include "study/runner/task_runner.h"
 #include "study/version.h"
 #include "study/virtual_tests/virtual_test.h"
@@ -97,7 +98,10 @@ std::vector<PlannedPoint> PlannedPoints(const StudySpec& spec) {
     if (phase.rfind("reference:", 0) != 0) p.skipped_because = prerun.Why(x);
     planned.push_back(std::move(p));
   };
-  if (spec.search.initial_design.points > 0) {
+  if (UsesSurrogateSearch(spec.search)) {
+    // The rest is proposed as the search goes.
+    for (const std::vector<double>& x : SurrogateInitialDesign(spec, prerun)) add("design", x);
+  } else if (spec.search.initial_design.points > 0) {
     for (const std::vector<double>& x : InitialDesign(spec, prerun)) add("design", x);
   } else {
     add("start", StartPoint(spec));
@@ -196,6 +200,20 @@ void CheckBeforeRun(const StudySpec& spec) {
   // Pre-run constraints: some design within the bounds must meet them all, and a search
   // without an initial design must start at a design that does.
   const PrerunConstraints prerun(spec, *test);
+  const bool surrogate = UsesSurrogateSearch(spec.search);
+  if (surrogate) {
+    // gp_ei proposes designs it can rule out before running them; one that breaks a constraint
+    // only known after the run would need a model of that metric too.
+    for (std::size_t c = 0; c < spec.search.constraints.size(); ++c) {
+      if (prerun.Covers(c)) continue;
+      issues.push_back({"/search/constraints/" + std::to_string(c) + "/metric",
+                        "\"" + spec.search.constraints[c].metric + "\"",
+                        "gp_ei takes only constraints on the test's estimates, known before a "
+                        "run; a constraint on a measured metric needs an NLopt algorithm "
+                        "(LN_COBYLA, GN_ISRES, GN_AGS or AUGLAG)"});
+    }
+    if (!issues.empty()) throw ConfigError("", issues);
+  }
   if (spec.kind == StudyKind::kOptimize && !prerun.empty()) {
     const opt::DesignPoints sample = FeasibilitySample(spec);
     bool any = false;
@@ -229,7 +247,7 @@ void CheckBeforeRun(const StudySpec& spec) {
         issues.push_back({"/search/constraints", "", "no sampled design meets all the constraints "
                                                      "together, though each alone can be met"});
       }
-    } else if (spec.search.initial_design.points == 0) {
+    } else if (spec.search.initial_design.points == 0 && !surrogate) {
       if (const std::string why = prerun.Why(StartPoint(spec)); !why.empty()) {
         issues.push_back({"/design/variables", "the start point",
                           why + ": move the variables' `initial` values, or add "
@@ -344,6 +362,7 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
 
   StudyOutcome outcome;
   outcome.metric = metric;
+  std::int64_t surrogate_best = -1;  // gp_ei's recommendation, when it ran
   switch (spec.kind) {
     case StudyKind::kSingle:
       evaluator.Evaluate(StartPoint(spec), "single");
@@ -359,6 +378,12 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
         evaluator.set_score([target, metric](const EvaluationRecord& r) {
           return std::abs(Evaluator::MetricMean(r, metric) - target) / std::abs(target);
         });
+      }
+      if (UsesSurrogateSearch(spec.search)) {
+        const SurrogateStageResult stage = RunSurrogateStage(spec, evaluator, prerun, *store);
+        outcome.termination = stage.termination;
+        surrogate_best = stage.best_index;
+        break;
       }
       std::vector<double> x0 = StartPoint(spec);
       if (spec.search.initial_design.points > 0) {
@@ -412,6 +437,15 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
   std::int64_t replicates_reused = evaluator.replicates_reused();
   double test_seconds = evaluator.test_seconds();
   std::string best_text = evaluator.BestText();
+  if (surrogate_best >= 0) {
+    // gp_ei's best is the design its model rates best, not the luckiest draw.
+    const EvaluationRecord& best = store->evaluations().at(static_cast<std::size_t>(surrogate_best));
+    outcome.best_index = best.index;
+    outcome.best_value = best.objective;
+    outcome.best_point = best.point;
+    best_text = fmt::format("{:.6g} (evaluation {}, by the surrogate)", best.objective, best.index);
+    store->SetBest(best.index);
+  }
 
   // --- the confirmation stage (multi-fidelity): the best screened designs, and the reference
   // designs, again at the confirmation's parameters and replicates ---

@@ -1,0 +1,137 @@
+#include "study/runner/surrogate_stage.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "study/runner/study_design.h"
+
+namespace interlock {
+namespace {
+
+namespace opt = interlock::optimizers;
+
+opt::Feasibility FeasibilityOf(const PrerunConstraints& prerun) {
+  if (prerun.empty()) return {};
+  return [&prerun](const std::vector<double>& x) { return prerun.Why(x).empty(); };
+}
+
+}  // namespace
+
+opt::SurrogateSearchOptions ToSurrogateOptions(const StudySpec& spec) {
+  opt::SurrogateSearchOptions o;
+  const int study_design = spec.search.initial_design.points;
+  o.budget = study_design + spec.search.maxeval;
+  o.initial_points = study_design;  // 0: the optimizer's automatic size, within maxeval
+  o.batch_size = spec.search.batch;
+  o.seed = spec.search.seed;
+  o.acquisition = opt::AcquisitionFromName(spec.search.acquisition);
+  return o;
+}
+
+opt::DesignPoints SurrogateInitialDesign(const StudySpec& spec, const PrerunConstraints& prerun) {
+  if (spec.search.initial_design.points > 0) return InitialDesign(spec, prerun);
+  opt::SurrogateSearch search(ToDesignSpace(spec), ToSurrogateOptions(spec), FeasibilityOf(prerun));
+  const opt::SurrogateSearchOptions& o = search.options();
+  return search.Ask(o.InitialPoints(search.space().Dimension()));
+}
+
+double FailedStandIn(const std::vector<double>& ok_values) {
+  const auto [lo, hi] = std::minmax_element(ok_values.begin(), ok_values.end());
+  return *hi + std::max(0.1 * (*hi - *lo), 1e-9 * (1.0 + std::abs(*hi)));
+}
+
+SurrogateStageResult RunSurrogateStage(const StudySpec& spec, Evaluator& evaluator,
+                                       const PrerunConstraints& prerun, const ResultStore& store) {
+  const opt::DesignSpace space = ToDesignSpace(spec);
+  const opt::SurrogateSearchOptions options = ToSurrogateOptions(spec);
+  const int initial_points = options.InitialPoints(space.Dimension());
+  std::vector<std::vector<double>> points;  // every evaluation, in order
+  std::vector<std::int64_t> indices;        // their store records
+  auto record = [&](std::size_t k) -> const EvaluationRecord& {
+    return store.evaluations().at(static_cast<std::size_t>(indices[k]));
+  };
+  // The search as it stands after `points`: built anew and told everything, failures as the
+  // stand-in of the values so far (it moves as they do; a replay computes the same ones).
+  auto searched = [&]() {
+    opt::SurrogateSearch search(space, options, FeasibilityOf(prerun));
+    if (points.empty()) return search;
+    std::vector<double> ok_values;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      if (record(k).status == EvaluationStatus::kOk) ok_values.push_back(evaluator.MinimizedValue(record(k)));
+    }
+    // Before any success only the initial design is handed out, which needs no values.
+    const double stand_in = ok_values.empty() ? 0.0 : FailedStandIn(ok_values);
+    std::vector<double> values;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      values.push_back(record(k).status == EvaluationStatus::kOk ? evaluator.MinimizedValue(record(k))
+                                                                 : stand_in);
+    }
+    search.Tell(points, values);
+    return search;
+  };
+  auto any_ok = [&]() {
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      if (record(k).status == EvaluationStatus::kOk) return true;
+    }
+    return false;
+  };
+
+  if (spec.search.initial_design.points > 0) {
+    points = InitialDesign(spec, prerun);
+    indices = evaluator.EvaluateBatch(points, "design");
+  }
+  for (;;) {
+    const int told = static_cast<int>(points.size());
+    if (told >= initial_points && !any_ok()) {
+      throw std::runtime_error(fmt::format(
+          "gp_ei: all {} evaluations of the initial design failed or were skipped, so there is "
+          "nothing to model; look at their messages in the store (interlock report)", told));
+    }
+    opt::SurrogateSearch search = searched();
+    if (search.done()) break;
+    const std::vector<std::vector<double>> batch = search.Ask(options.batch_size);
+    if (batch.empty()) break;
+    const std::vector<std::int64_t> batch_indices =
+        evaluator.EvaluateBatch(batch, told < initial_points ? "design" : "search");
+    points.insert(points.end(), batch.begin(), batch.end());
+    indices.insert(indices.end(), batch_indices.begin(), batch_indices.end());
+  }
+
+  SurrogateStageResult result;
+  const opt::SurrogateSearch search = searched();
+  const opt::SurrogateRecommendation rec = search.Recommend();
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (points[k] == rec.point && record(k).status == EvaluationStatus::kOk) {
+      result.best_index = indices[k];
+      break;
+    }
+  }
+  const double sign = spec.objective && spec.objective->sense == ObjectiveSense::kMaximize ? -1 : 1;
+  std::string observed_best;
+  if (const EvaluationRecord* lowest = evaluator.best(); lowest && lowest->index != result.best_index) {
+    observed_best = fmt::format(
+        "; not the lowest observed value (evaluation {}: {:.6g}), which among noisy draws is "
+        "mostly the luckiest", lowest->index, lowest->objective);
+  }
+  if (result.best_index < 0) {
+    // The model's lowest mean sits at a failed or skipped point (its stand-in value): no design
+    // that ran can be named by it.
+    result.best_index = evaluator.best_index();
+    result.termination = fmt::format(
+        "gp_ei: {} evaluations (budget spent); the surrogate's lowest posterior mean is at a "
+        "failed or skipped design, so the best is the lowest observed value", search.evaluations());
+    return result;
+  }
+  result.termination = fmt::format(
+      "gp_ei: {} evaluations (budget spent); best by the surrogate's posterior mean among the "
+      "evaluated designs: evaluation {} (predicted {:.6g} +- {:.3g}, observed {:.6g} over {} "
+      "evaluation(s)){}",
+      search.evaluations(), result.best_index, sign * rec.predicted_mean, rec.predicted_sd,
+      sign * rec.observed_mean, rec.observations, observed_best);
+  return result;
+}
+
+}  // namespace interlock

@@ -1,0 +1,55 @@
+// The search stage of an optimize study whose /search/algorithm is "gp_ei": Interlock's
+// noise-aware Bayesian optimization (optimizers/surrogate_search.h) driven by ask/tell, every
+// batch it proposes evaluated through the Evaluator (so MPI ranks and --jobs share it, the
+// store keeps it, and a resumed study answers it from the store).
+//
+// Budget: with /search/initial_design, that Latin hypercube is the optimizer's initial design
+// and maxeval more evaluations follow it (as with NLopt); without one, the optimizer draws its
+// own (SurrogateSearchOptions::initial_points' automatic size) within maxeval.
+//
+// Replay: SurrogateSearch::Ask is a pure function of the evaluations told so far, and a new
+// search is built and told every evaluation, in order, before each round. A study resumed
+// after a kill therefore proposes exactly what the interrupted one did, the evaluator answers
+// those points from the store, and the search goes on where it stopped.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "optimizers/surrogate_search.h"
+#include "study/config/study_spec.h"
+#include "study/runner/evaluator.h"
+#include "study/runner/prerun_constraints.h"
+
+namespace interlock {
+
+// The optimizer's options for the study's search section.
+optimizers::SurrogateSearchOptions ToSurrogateOptions(const StudySpec& spec);
+
+// The points of the initial design the stage will evaluate, in order: the study's
+// initial_design when it has one, else the optimizer's own (pre-run constraints met).
+optimizers::DesignPoints SurrogateInitialDesign(const StudySpec& spec,
+                                                const PrerunConstraints& prerun);
+
+// What a failed or skipped evaluation is told as: the optimizer takes finite values only, and
+// leaving the point out would have it proposed again. The worst value among the evaluations
+// that ran is raised by a tenth of their range (at least a relative 1e-9), so that it is finite,
+// never better than a design that ran, and no spike that would wreck the model's length scales.
+// `ok_values` are the minimized values of the evaluations that succeeded (at least one).
+double FailedStandIn(const std::vector<double>& ok_values);
+
+struct SurrogateStageResult {
+  std::string termination;  // what stopped it and which design it recommends, and why
+  // The store index of the recommended evaluation (the lowest posterior mean among the
+  // evaluated points that succeeded), or -1 when none succeeded.
+  std::int64_t best_index = -1;
+};
+
+// Runs the stage: phase "design" for the initial design, "search" for the rest. The pre-run
+// constraints are the optimizer's feasibility test, so that it never proposes a design they
+// rule out. Throws std::runtime_error when every evaluation of the initial design failed.
+SurrogateStageResult RunSurrogateStage(const StudySpec& spec, Evaluator& evaluator,
+                                       const PrerunConstraints& prerun, const ResultStore& store);
+
+}  // namespace interlock
