@@ -8,6 +8,7 @@ add_executable(runner_tests
   mpi_fault_test.cc
   cli_validity_test.cc
   repose_validity_test.cc
+  surrogate_study_test.cc
 )
 target_link_libraries(runner_tests PRIVATE interlock_study interlock_reports GTest::gtest_main)
 target_compile_definitions(runner_tests PRIVATE INTERLOCK_CLI="$<TARGET_FILE:interlock>"

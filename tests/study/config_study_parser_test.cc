@@ -399,6 +399,81 @@ TEST(ParseStudy, PopulationOnlyWhereUsed) {
   EXPECT_TRUE(IssuesOf(d).empty()) << List(IssuesOf(d));
 }
 
+// gp_ei (Interlock's Gaussian-process search) with only the options it reads.
+json GpEi() {
+  json d = Optimize();
+  d["search"] = json::parse(R"({"algorithm": "gp_ei", "maxeval": 20, "seed": 3, "batch": 4,
+                                "acquisition": "ei",
+                                "initial_design": {"method": "latin_hypercube", "points": 6},
+                                "constraints": [{"metric": "x_norm_estimate", "upper": 1.5}]})");
+  return d;
+}
+
+TEST(ParseStudy, GpEiIsAcceptedWithItsOptions) {
+  std::vector<ConfigIssue> issues;
+  const StudySpec spec = ParseStudy(GpEi(), issues);
+  ASSERT_TRUE(issues.empty()) << List(issues);
+  EXPECT_TRUE(UsesSurrogateSearch(spec.search));
+  EXPECT_EQ(spec.search.maxeval, 20);
+  EXPECT_EQ(spec.search.batch, 4);
+  EXPECT_EQ(spec.search.acquisition, "ei");
+  EXPECT_EQ(spec.search.seed, 3u);
+  EXPECT_EQ(spec.search.initial_design.points, 6);
+  ASSERT_EQ(spec.search.constraints.size(), 1u);
+  // Defaults: one point at a time (the same on every machine) and the noise-aware criterion.
+  json d = GpEi();
+  d["search"].erase("batch");
+  d["search"].erase("acquisition");
+  const StudySpec defaults = ParseStudy(d, issues);
+  ASSERT_TRUE(issues.empty()) << List(issues);
+  EXPECT_EQ(defaults.search.batch, 1);
+  EXPECT_EQ(defaults.search.acquisition, "augmented_ei");
+}
+
+TEST(ParseStudy, GpEiRefusesNloptOptions) {
+  for (const auto& [key, value] :
+       std::vector<std::pair<std::string, json>>{{"local_algorithm", "LN_BOBYQA"},
+                                                 {"maxtime_s", 60},
+                                                 {"xtol_rel", 1e-3},
+                                                 {"ftol_rel", 1e-3},
+                                                 {"initial_step", 0.1},
+                                                 {"population", 8}}) {
+    json d = GpEi();
+    d["search"][key] = value;
+    ExpectOneIssue(d, "/search/" + key, "not used by gp_ei");
+  }
+}
+
+TEST(ParseStudy, GpEiOptionsAreRefusedForNlopt) {
+  json d = Optimize();
+  d["search"]["batch"] = 2;
+  ExpectOneIssue(d, "/search/batch", "only used by algorithm \"gp_ei\"");
+  d = Optimize();
+  d["search"]["acquisition"] = "ei";
+  ExpectOneIssue(d, "/search/acquisition", "only used by algorithm \"gp_ei\"");
+}
+
+TEST(ParseStudy, GpEiBadValuesAndKinds) {
+  json d = GpEi();
+  d["search"]["acquisition"] = "ucb";
+  EXPECT_FALSE(IssuesOf(d).empty());
+  EXPECT_EQ(IssuesOf(d).front().pointer, "/search/acquisition") << List(IssuesOf(d));
+  d = GpEi();
+  d["search"]["batch"] = 0;
+  EXPECT_EQ(IssuesOf(d).front().pointer, "/search/batch") << List(IssuesOf(d));
+  d = GpEi();
+  d["design"]["variables"][1] =
+      json::parse(R"({"name": "n", "kind": "integer", "lower": 1, "upper": 3})");
+  ExpectOneIssue(d, "/design/variables/1/kind", "only continuous variables can be searched with gp_ei");
+  d = Calibrate();
+  d["search"] = json::parse(R"({"algorithm": "gp_ei", "maxeval": 10})");
+  ExpectOneIssue(d, "/search/algorithm", "is for kind \"optimize\"");
+  // An unknown name still lists gp_ei among the choices.
+  d = Optimize();
+  d["search"]["algorithm"] = "gp_eii";
+  ExpectOneIssue(d, "/search/algorithm", "gp_ei");
+}
+
 TEST(ParseStudy, InitialStepIsAFractionOfTheRange) {
   json d = Optimize();
   d["search"]["initial_step"] = 2.0;
