@@ -200,20 +200,8 @@ void CheckBeforeRun(const StudySpec& spec) {
   // Pre-run constraints: some design within the bounds must meet them all, and a search
   // without an initial design must start at a design that does.
   const PrerunConstraints prerun(spec, *test);
-  const bool surrogate = UsesSurrogateSearch(spec.search);
-  if (surrogate) {
-    // gp_ei proposes designs it can rule out before running them; one that breaks a constraint
-    // only known after the run would need a model of that metric too.
-    for (std::size_t c = 0; c < spec.search.constraints.size(); ++c) {
-      if (prerun.Covers(c)) continue;
-      issues.push_back({"/search/constraints/" + std::to_string(c) + "/metric",
-                        "\"" + spec.search.constraints[c].metric + "\"",
-                        "gp_ei takes only constraints on the test's estimates, known before a "
-                        "run; a constraint on a measured metric needs an NLopt algorithm "
-                        "(LN_COBYLA, GN_ISRES, GN_AGS or AUGLAG)"});
-    }
-    if (!issues.empty()) throw ConfigError("", issues);
-  }
+  CheckSurrogateConstraints(spec, prerun, issues);
+  if (!issues.empty()) throw ConfigError("", issues);
   if (spec.kind == StudyKind::kOptimize && !prerun.empty()) {
     const opt::DesignPoints sample = FeasibilitySample(spec);
     bool any = false;
@@ -247,7 +235,8 @@ void CheckBeforeRun(const StudySpec& spec) {
         issues.push_back({"/search/constraints", "", "no sampled design meets all the constraints "
                                                      "together, though each alone can be met"});
       }
-    } else if (spec.search.initial_design.points == 0 && !surrogate) {
+    } else if (spec.search.initial_design.points == 0 &&
+               !UsesSurrogateSearch(spec.search)) {
       if (const std::string why = prerun.Why(StartPoint(spec)); !why.empty()) {
         issues.push_back({"/design/variables", "the start point",
                           why + ": move the variables' `initial` values, or add "
@@ -439,7 +428,8 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
   std::string best_text = evaluator.BestText();
   if (surrogate_best >= 0) {
     // gp_ei's best is the design its model rates best, not the luckiest draw.
-    const EvaluationRecord& best = store->evaluations().at(static_cast<std::size_t>(surrogate_best));
+    const EvaluationRecord& best =
+        store->evaluations().at(static_cast<std::size_t>(surrogate_best));
     outcome.best_index = best.index;
     outcome.best_value = best.objective;
     outcome.best_point = best.point;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "study/runner/study_design.h"
@@ -38,6 +39,19 @@ opt::DesignPoints SurrogateInitialDesign(const StudySpec& spec, const PrerunCons
   return search.Ask(o.InitialPoints(search.space().Dimension()));
 }
 
+void CheckSurrogateConstraints(const StudySpec& spec, const PrerunConstraints& prerun,
+                               std::vector<ConfigIssue>& issues) {
+  if (!UsesSurrogateSearch(spec.search)) return;
+  for (std::size_t c = 0; c < spec.search.constraints.size(); ++c) {
+    if (prerun.Covers(c)) continue;
+    issues.push_back({"/search/constraints/" + std::to_string(c) + "/metric",
+                      "\"" + spec.search.constraints[c].metric + "\"",
+                      "gp_ei takes only constraints on the test's estimates, known before a "
+                      "run; a constraint on a measured metric needs an NLopt algorithm "
+                      "(LN_COBYLA, GN_ISRES, GN_AGS or AUGLAG)"});
+  }
+}
+
 double FailedStandIn(const std::vector<double>& ok_values) {
   const auto [lo, hi] = std::minmax_element(ok_values.begin(), ok_values.end());
   return *hi + std::max(0.1 * (*hi - *lo), 1e-9 * (1.0 + std::abs(*hi)));
@@ -58,16 +72,17 @@ SurrogateStageResult RunSurrogateStage(const StudySpec& spec, Evaluator& evaluat
   auto searched = [&]() {
     opt::SurrogateSearch search(space, options, FeasibilityOf(prerun));
     if (points.empty()) return search;
-    std::vector<double> ok_values;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    std::vector<double> values, ok_values;
     for (std::size_t k = 0; k < points.size(); ++k) {
-      if (record(k).status == EvaluationStatus::kOk) ok_values.push_back(evaluator.MinimizedValue(record(k)));
+      const bool ok = record(k).status == EvaluationStatus::kOk;
+      values.push_back(ok ? evaluator.MinimizedValue(record(k)) : nan);
+      if (ok) ok_values.push_back(values.back());
     }
     // Before any success only the initial design is handed out, which needs no values.
     const double stand_in = ok_values.empty() ? 0.0 : FailedStandIn(ok_values);
-    std::vector<double> values;
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      values.push_back(record(k).status == EvaluationStatus::kOk ? evaluator.MinimizedValue(record(k))
-                                                                 : stand_in);
+    for (double& v : values) {
+      if (std::isnan(v)) v = stand_in;
     }
     search.Tell(points, values);
     return search;
@@ -111,7 +126,8 @@ SurrogateStageResult RunSurrogateStage(const StudySpec& spec, Evaluator& evaluat
   }
   const double sign = spec.objective && spec.objective->sense == ObjectiveSense::kMaximize ? -1 : 1;
   std::string observed_best;
-  if (const EvaluationRecord* lowest = evaluator.best(); lowest && lowest->index != result.best_index) {
+  const EvaluationRecord* lowest = evaluator.best();
+  if (lowest && lowest->index != result.best_index) {
     observed_best = fmt::format(
         "; not the lowest observed value (evaluation {}: {:.6g}), which among noisy draws is "
         "mostly the luckiest", lowest->index, lowest->objective);

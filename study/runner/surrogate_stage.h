@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "optimizers/surrogate_search.h"
+#include "study/config/config_error.h"
 #include "study/config/study_spec.h"
 #include "study/runner/evaluator.h"
 #include "study/runner/prerun_constraints.h"
@@ -31,6 +32,12 @@ optimizers::SurrogateSearchOptions ToSurrogateOptions(const StudySpec& spec);
 // initial_design when it has one, else the optimizer's own (pre-run constraints met).
 optimizers::DesignPoints SurrogateInitialDesign(const StudySpec& spec,
                                                 const PrerunConstraints& prerun);
+
+// gp_ei proposes only designs it can rule out before running them: a constraint on a measured
+// metric (one the test does not estimate) would need a model of that metric too, and is an
+// issue at /search/constraints/N/metric. Nothing for an NLopt search.
+void CheckSurrogateConstraints(const StudySpec& spec, const PrerunConstraints& prerun,
+                               std::vector<ConfigIssue>& issues);
 
 // What a failed or skipped evaluation is told as: the optimizer takes finite values only, and
 // leaving the point out would have it proposed again. The worst value among the evaluations

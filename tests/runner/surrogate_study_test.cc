@@ -171,11 +171,12 @@ TEST(SurrogateStudy, AConstraintOnAMeasuredMetricIsRefused) {
   EXPECT_FALSE(fs::exists(dir + "/results.h5")) << "nothing runs on bad input";
 }
 
-// Each evaluation takes 40 ms: 30 in batches of 2 take about a second, long enough to kill.
+// Each replicate takes 60 ms: 30 evaluations in batches of 2 and the confirmation take about
+// 1.3 s on one job, long enough to be killed at 0.3 s and 0.8 s.
 constexpr const char* kSlowGpEi = R"({
   "name": "gp-slow", "kind": "optimize",
   "test": {"name": "analytic", "parameters": {"function": "rosenbrock", "noise_std": 0.2,
-                                              "delay_s": 0.04}},
+                                              "delay_s": 0.06}},
   "design": {"variables": [{"name": "x0", "lower": -2.0, "upper": 2.0},
                            {"name": "x1", "lower": -1.0, "upper": 3.0}]},
   "search": {"algorithm": "gp_ei", "maxeval": 24, "batch": 2, "seed": 9,
@@ -218,7 +219,7 @@ TEST(SurrogateStudy, KilledWithSigkillResumesToTheUninterruptedResult) {
   ASSERT_EQ(std::count(expected.begin(), expected.end(), '\n'), 32);  // 30 + 2 confirmed
   ASSERT_FALSE(BestLine(whole.output).empty()) << whole.output;
 
-  for (const double delay_s : {0.25, 0.6}) {
+  for (const double delay_s : {0.3, 0.8}) {
     const fs::path out = dir / ("killed-" + std::to_string(static_cast<int>(delay_s * 100)));
     const pid_t child = StartStudy(config, out);
     ASSERT_GE(child, 0);
