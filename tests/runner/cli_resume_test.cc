@@ -94,25 +94,8 @@ TEST(Cli, UnavailableTestIsExitTwo) {
 const char* kSlowSweep = test::kSlowSweepStudy;
 constexpr auto Essentials = &test::StoreEssentials;
 
-// `interlock run CONFIG --quiet --out OUT` in a child process; its pid (-1 if fork failed).
-pid_t StartStudy(const fs::path& config, const fs::path& out) {
-  const pid_t child = fork();
-  if (child == 0) {
-    const std::string out_s = out.string(), config_s = config.string();
-    execl(INTERLOCK_CLI, INTERLOCK_CLI, "run", config_s.c_str(), "--quiet", "--out",
-          out_s.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  return child;
-}
-
-// SIGKILL and reap; false if the child had already exited on its own.
-bool KillStudy(pid_t child) {
-  kill(child, SIGKILL);
-  int status = 0;
-  waitpid(child, &status, 0);
-  return WIFSIGNALED(status);
-}
+using test::KillStudy;
+using test::StartStudy;
 
 TEST(Cli, StudyKilledWithSigkillResumesToTheUninterruptedResult) {
   const fs::path dir = TempDir("resume");

@@ -3,6 +3,7 @@
 // store's results in a form two runs can be compared by.
 #pragma once
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -35,6 +36,26 @@ inline CliResult RunInterlock(const std::string& args) {
   const int status = pclose(pipe);
   r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+// `interlock run CONFIG --quiet --out OUT` in a child process; its pid (-1 if fork failed).
+inline pid_t StartStudy(const std::filesystem::path& config, const std::filesystem::path& out) {
+  const pid_t child = fork();
+  if (child == 0) {
+    const std::string out_s = out.string(), config_s = config.string();
+    execl(INTERLOCK_CLI, INTERLOCK_CLI, "run", config_s.c_str(), "--quiet", "--out",
+          out_s.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return child;
+}
+
+// SIGKILL and reap; false if the child had already exited on its own.
+inline bool KillStudy(pid_t child) {
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return WIFSIGNALED(status);
 }
 
 // TMP/interlock-cli-NAME-PID, new and empty.

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "study/store/result_store.h"
+#include "tests/runner/cli_util.h"
 #include "tests/runner/runner_test_util.h"
 
 namespace interlock {
@@ -21,23 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string output;  // stdout and stderr together
-};
-
-Result RunCli(const std::string& args) {
-  const std::string command = std::string(INTERLOCK_CLI) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = test::CliResult;
+constexpr auto RunCli = &test::RunInterlock;
 
 fs::path Dir(const std::string& name) {
   const fs::path dir = test::TempDir("validity-" + name);

@@ -185,24 +185,8 @@ constexpr const char* kSlowGpEi = R"({
   "confirm": {"best": 2, "replicates": 2}
 })";
 
-pid_t StartStudy(const fs::path& config, const fs::path& out) {
-  const pid_t child = fork();
-  if (child == 0) {
-    const std::string out_s = out.string(), config_s = config.string();
-    execl(INTERLOCK_CLI, INTERLOCK_CLI, "run", config_s.c_str(), "--quiet", "--out",
-          out_s.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  return child;
-}
-
-// SIGKILL and reap; false if the child had already exited on its own.
-bool KillStudy(pid_t child) {
-  kill(child, SIGKILL);
-  int status = 0;
-  waitpid(child, &status, 0);
-  return WIFSIGNALED(status);
-}
+using test::KillStudy;
+using test::StartStudy;
 
 std::string BestLine(const std::string& output) {
   const std::size_t at = output.find("best:");
