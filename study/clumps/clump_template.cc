@@ -57,6 +57,17 @@ std::optional<TemplateProblem> ClumpTemplate::FindProblem() const {
       return TemplateProblem{i, "radius", fmt::format("{}", r), "must be positive and finite (m)"};
     }
   }
+  // A pebble a millionth of the largest is a typo, not a shape: scaled to a stone's size it
+  // would round towards zero, which the engine refuses (and which check must then refuse too).
+  double largest = 0.0;
+  for (const Pebble& p : pebbles) largest = std::max(largest, p.radius);
+  for (std::size_t i = 0; i < pebbles.size(); ++i) {
+    if (pebbles[i].radius < kMinPebbleRadiusFraction * largest) {
+      return TemplateProblem{i, "radius", fmt::format("{}", pebbles[i].radius),
+                             fmt::format("must be at least {} of the largest pebble's radius ({})",
+                                         kMinPebbleRadiusFraction, largest)};
+    }
+  }
   // O(n²) pairs: templates hold tens to a few hundred pebbles.
   Components components(pebbles.size());
   for (std::size_t i = 0; i < pebbles.size(); ++i) {
@@ -100,6 +111,8 @@ ClumpTemplate ClumpTemplate::Scaled(double target_size, SizeMeasure measure) con
     p.position *= factor;
     p.radius *= factor;
   }
+  // A target size near the bottom of the double range can still underflow a pebble.
+  scaled.Validate();
   return scaled;
 }
 

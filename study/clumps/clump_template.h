@@ -54,12 +54,16 @@ struct TemplateProblem {
   std::string rule;
 };
 
+// The smallest pebble radius a template may have, as a fraction of its largest pebble's.
+inline constexpr double kMinPebbleRadiusFraction = 1e-6;
+
 struct ClumpTemplate {
   std::string name;
   std::vector<Pebble> pebbles;
 
   // The first rule the template breaks, if any: a name, at least one pebble, finite positions,
-  // positive finite radii, and one connected body (two pebbles are connected when they overlap
+  // positive finite radii none below kMinPebbleRadiusFraction of the largest, and one connected
+  // body (two pebbles are connected when they overlap
   // or touch, |ci - cj| <= ri + rj; the problem names the lowest-numbered pebble not connected
   // to pebble 0).
   std::optional<TemplateProblem> FindProblem() const;

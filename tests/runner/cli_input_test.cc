@@ -216,5 +216,21 @@ TEST(CliInput, CheckRefusesWhatTheEngineWouldRefuseAtRun) {
       << c.output;
 }
 
+TEST(CliInput, ATemplatePebbleThatScalingWouldRoundToZeroIsRefusedByCheck) {
+  // Found by the fuzz target: one pebble of 1e308 m beside one of 1 cm passed check; scaled to
+  // a 40 mm stone the small one became 0 and the engine refused the clump at run.
+  const fs::path dir = FreshDir("tiny-pebble");
+  const fs::path config = WriteText(dir / "s.json", R"({
+    "name": "heap", "kind": "single",
+    "test": {"name": "angle_of_repose", "parameters": {"template": {"name": "odd", "pebbles": [
+      {"position": [0, 0, 0], "radius": 0.01}, {"position": [0, 0, 0.005], "radius": 1e308}]}}}
+  })");
+  const CliResult r = RunInterlock("check " + config.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("/test/parameters/template/pebbles/0/radius"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("of the largest pebble's radius"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace interlock
