@@ -28,7 +28,7 @@
 // "peralta-round-3" … "peralta-round-11" are the same family with a rounder main unit: the top
 // and bottom pebbles 0.6 R from the middle centre instead of 1.1 R (2.6 R long, FE 1.31 for 3
 // pebbles, 1.22 for 11; AI 112° to 761°, 7 and 8 pebbles in the Georgia band). The
-// angle-of-repose test is why both ship (docs/repose-test-log.md; README "Clumps and aggregate
+// angle-of-repose test is why both ship (docs/repose-test-log.md; docs/guide.md "Clumps and aggregate
 // shape"): heaps of the elongated family stand at 33–35° whatever the mid-section pebbles (its
 // FE of 1.81 alone sets the angle), while the thesis's angle rises from 26° (3 pebbles) to 36°
 // (11), only 4° above its spheres at 3 pebbles. The rounder family's mean angle rises at every

@@ -29,7 +29,7 @@
 //              particle speeds are below settle_speed. Compacting only while the layer is above
 //              target + tolerance (compact_to_refusal = false, the thesis's rule read literally)
 //              skipped the compaction of lifts 3–4 whenever the pour was already that dense,
-//              and left the layer loose over the geogrid (README, "compacted").
+//              and left the layer loose over the geogrid (docs/guide.md, "compacted").
 // Preparation friction: lifts are poured and compacted with friction `preparation_friction`
 // (0.1) and the aggregate's own friction is restored before the final settling — the usual way
 // to reach a dense state in DEM without changing the particles (e.g. Thornton 2000; Yade's
@@ -41,7 +41,7 @@
 // (dt_aggregate / dt_geogrid)², so that the geogrid no longer sets the time step. This slows
 // the geogrid's own vibrations (their period grows by the same factor as the step, to about a
 // millisecond), which stay well under the milliseconds over which a load cycle develops; the
-// cyclic test checks it by running a case with a smaller scale (see the README).
+// cyclic test checks it by running a case with a smaller scale (see the docs/guide.md).
 //
 // Snapshots: the state after the lower lifts (shared by the stabilized and unstabilized
 // specimens of one gradation and seed) and the prepared specimen are saved in `cache_dir` as

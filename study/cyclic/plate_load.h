@@ -46,7 +46,7 @@ struct PlateTestOptions {
   double stop_force = 40.0e3;        // plate contact force that ends a cycle [N]
   // The plate's inertial mass × this, its weight unchanged (the rest of the weight is an applied
   // force) [-]. The 5.1 t plate's own dynamics set how long a cycle takes; a lighter plate loads
-  // faster. A check, not a default: whether the rut depends on it is measured (README).
+  // faster. A check, not a default: whether the rut depends on it is measured (docs/guide.md).
   double plate_inertia_scale = 1.0;
   int cycles = 500;
   double first_drop_height = 0.0;  // gap below the plate at the first release [m]; 0: Dmax

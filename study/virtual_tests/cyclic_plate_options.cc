@@ -177,7 +177,7 @@ CyclicPlateOptions ReadCyclicPlateOptions(const nlohmann::json& p, const std::st
   l.guided = r.Boolean("guided_plate", l.guided);
   l.unload_speed = r.Positive("unload_speed", l.unload_speed, 100.0);
   // Defaults: the plate stays seated (5 % of the stop force) and the loading is quasi-static
-  // (local damping 0.7). Measured on the demo's reduced BM70 specimen (README, "Where the
+  // (local damping 0.7). Measured on the demo's reduced BM70 specimen (docs/guide.md, "Where the
   // cyclic test stands"): lifted off and undamped, the rut ran to 85-95 mm in 5-7 cycles and
   // stayed there (the plate punched through); seated and damped it grows as a plate test's
   // permanent deformation does, 7.6 -> 21 mm over 10 cycles with the geogrid, 1.9 -> 40 mm

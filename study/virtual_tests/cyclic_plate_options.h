@@ -27,7 +27,7 @@ struct CyclicPlateOptions {
   double aggregate_loading_inertia_scale = 1.0;  // aggregate inertia scale while loading
   // Fraction of the critical step while loading (0: the preparation's time_step_safety). 0.45:
   // the rut and the cycle's course agree with 0.15 and 0.3 within the scatter of a thread
-  // count's rounding; 0.6 shortens each cycle by a sixth, 0.8 is unstable (README, "Where the
+  // count's rounding; 0.6 shortens each cycle by a sixth, 0.8 is unstable (docs/guide.md, "Where the
   // cyclic test stands").
   double loading_time_step_safety = 0.45;
   bool geogrid_inert_while_loading = false;  // the sheet stays but touches nothing (diagnostic)

@@ -105,7 +105,7 @@ CaseResult RunCase(const CyclicPlateOptions& o, const cy::SpecimenSpec& spec, st
   // Mass scaling for the loading. The aggregate's inertia (not its weight) scaled by s lengthens
   // the step by √s while the cycle's duration, set by the plate's own mass and weight, stays the
   // same: a quasi-static cycle costs √s times fewer steps. The geogrid's scale follows, so that
-  // it still does not set the step. The check that neither changes the rut: README, "Where the
+  // it still does not set the step. The check that neither changes the rut: docs/guide.md, "Where the
   // cyclic test stands".
   const double aggregate_scale = o.aggregate_loading_inertia_scale;
   if (aggregate_scale != 1.0) c.specimen.world.SetInertiaScale(cy::kAggregateGroup, aggregate_scale);

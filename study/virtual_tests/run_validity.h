@@ -28,7 +28,7 @@ namespace interlock {
 // may run at. The engine's estimate, sqrt(m/k) per body, is itself conservative (the exact
 // limit of one linear contact is 2·sqrt(m*/k)), but several contacts and bonds act on a body at
 // once; 0.8 is the largest fraction a shipped test runs at (flexural, stable), and the cyclic
-// loading blew up at 0.8 (README, "Where the cyclic test stands"). Above 0.9 a result is not
+// loading blew up at 0.8 (docs/guide.md, "Where the cyclic test stands"). Above 0.9 a result is not
 // trusted: refused at check time.
 inline constexpr double kMaxTimeStepFraction = 0.9;
 
