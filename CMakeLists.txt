@@ -35,17 +35,21 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 
 add_subdirectory(engine)
+add_subdirectory(engine/scenes)
 # Component folders each own their CMakeLists.txt (one target per folder).
-# INTERLOCK_SKIP_COMPONENTS (a list, e.g. "study/morphology;morphology") leaves folders out of a
+# INTERLOCK_SKIP_COMPONENTS (a list, e.g. "study/lab/morphology") leaves folders out of a
 # developer build while they are being worked on.
 set(INTERLOCK_SKIP_COMPONENTS "" CACHE STRING "Component folders to leave out of the build")
-foreach(component study/config study/store study/geogrid study/clumps study/morphology study/gradation optimizers reports)
+foreach(component study/text study/config study/store study/lab/geogrid study/lab/clumps
+                  study/lab/morphology study/lab/gradation study/lab/metrics study/lab/design_methods
+                  optimizers reports)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${component}/CMakeLists.txt AND
      NOT component IN_LIST INTERLOCK_SKIP_COMPONENTS)
     add_subdirectory(${component})
   endif()
 endforeach()
 add_subdirectory(study)
+add_subdirectory(app)
 
 if(INTERLOCK_BUILD_TESTS)
   enable_testing()

@@ -15,5 +15,5 @@ add_library(interlock_reports
   plots/specimen_render.cc
 )
 target_include_directories(interlock_reports PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(interlock_reports PUBLIC interlock_store interlock_config interlock_rut_fit fmt::fmt
+target_link_libraries(interlock_reports PUBLIC interlock_store interlock_config interlock_lab_metrics fmt::fmt
                       PRIVATE Eigen3::Eigen PkgConfig::CAIRO)

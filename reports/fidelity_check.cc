@@ -10,7 +10,7 @@
 #include <numeric>
 
 #include "reports/record_stats.h"
-#include "study/cyclic/rut_fit.h"
+#include "study/lab/metrics/rut_fit.h"
 
 namespace interlock {
 namespace {

@@ -15,11 +15,9 @@ configure_file(study_schema_text.h.in
 find_package(nlohmann_json REQUIRED)
 
 add_library(interlock_config STATIC
-  closest_name.cc
   config_error.cc
   config_file.cc
   json_limits.cc
-  json_text.cc
   nlopt_algorithms.cc
   schema_validator.cc
   study_parser.cc
@@ -27,4 +25,4 @@ add_library(interlock_config STATIC
 )
 target_include_directories(interlock_config PUBLIC ${PROJECT_SOURCE_DIR}
                            PRIVATE ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(interlock_config PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(interlock_config PUBLIC nlohmann_json::nlohmann_json interlock_text)

@@ -1,6 +1,6 @@
 #include "study/config/config_error.h"
 
-#include "study/config/json_text.h"
+#include "study/text/json_text.h"
 
 namespace interlock {
 namespace {

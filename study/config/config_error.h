@@ -2,7 +2,7 @@
 //
 // Every check of a config (JSON syntax, schema, semantics) reports ConfigIssue records instead
 // of throwing at the first problem, so that the user sees all errors at once. The CLI prints
-// them and exits with status 2 (study/cli/commands.h kExitBadInput).
+// them and exits with status 2 (app/commands.h kExitBadInput).
 #pragma once
 
 #include <stdexcept>

@@ -11,7 +11,7 @@
 
 #include "study/config/config_error.h"
 #include "study/config/json_limits.h"
-#include "study/config/json_text.h"
+#include "study/text/json_text.h"
 
 namespace interlock {
 namespace {

@@ -5,8 +5,8 @@
 #include <set>
 #include <stdexcept>
 
-#include "study/config/closest_name.h"
-#include "study/config/json_text.h"
+#include "study/text/closest_name.h"
+#include "study/text/json_text.h"
 
 namespace interlock {
 namespace {

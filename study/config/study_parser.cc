@@ -7,9 +7,9 @@
 #include <map>
 #include <set>
 
-#include "study/config/closest_name.h"
+#include "study/text/closest_name.h"
 #include "study/config/config_file.h"
-#include "study/config/json_text.h"
+#include "study/text/json_text.h"
 #include "study/config/nlopt_algorithms.h"
 #include "study/config/study_schema_text.h"
 

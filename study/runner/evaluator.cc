@@ -10,6 +10,7 @@
 #include <map>
 #include <utility>
 
+#include "study/protocols/registry.h"
 #include "study/runner/study_design.h"
 
 namespace interlock {

@@ -13,6 +13,7 @@
 
 #include "optimizers/doe.h"
 #include "optimizers/nlopt_search.h"
+#include "study/protocols/registry.h"
 #include "study/runner/evaluator.h"
 #include "study/runner/prerun_constraints.h"
 #include "study/runner/progress.h"
@@ -20,7 +21,7 @@
 #include "study/runner/surrogate_stage.h"
 #include "study/runner/task_runner.h"
 #include "study/version.h"
-#include "study/virtual_tests/virtual_test.h"
+#include "study/virtual_test/virtual_test.h"
 
 namespace interlock {
 namespace {

@@ -1,6 +1,7 @@
 #include "study/runner/task_runner.h"
 
 #include "engine/error.h"
+#include "study/protocols/registry.h"
 
 #include <fmt/format.h>
 

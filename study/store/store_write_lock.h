@@ -1,7 +1,7 @@
 // The process-wide lock of store writes, for a clean stop on SIGTERM/SIGINT.
 //
 // Every ResultStore write (a journal record, a results.h5 checkpoint, the open and its rebuilds)
-// holds StoreWriteMutex() while it runs. The signal thread (study/cli/stop_signals.h) takes it
+// holds StoreWriteMutex() while it runs. The signal thread (app/stop_signals.h) takes it
 // before it ends the process: the write in progress, if any, finishes first, none starts after,
 // and the temporary files (results.h5.tmp, results.journal.tmp) of the stores that are open can
 // be removed with nothing writing them.

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/world.h"
-#include "study/scenes/pour_periodic.h"
+#include "engine/scenes/pour_periodic.h"
 #include "tests/engine/test_support.h"
 
 namespace interlock {

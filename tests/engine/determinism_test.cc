@@ -10,8 +10,8 @@
 #include <cmath>
 
 #include "engine/world.h"
-#include "study/scenes/pour_periodic.h"
-#include "study/scenes/settle_demo.h"
+#include "engine/scenes/pour_periodic.h"
+#include "engine/scenes/settle_demo.h"
 #include "tests/engine/test_support.h"
 
 namespace interlock {

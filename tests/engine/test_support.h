@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "engine/world.h"
-#include "study/scenes/pour_periodic.h"
+#include "engine/scenes/pour_periodic.h"
 
 namespace interlock::test {
 

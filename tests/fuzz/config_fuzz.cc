@@ -1,7 +1,7 @@
 // config_fuzz: mutates every shipped config and feeds the results to the real `interlock`
 // binary, as a hostile but realistic user would, for a bounded time.
 //
-//   config_fuzz --interlock build/study/interlock --configs configs --seconds 60 [--seed 1]
+//   config_fuzz --interlock build/app/interlock --configs configs --seconds 60 [--seed 1]
 //               [--run-seconds 1.5] [--keep DIR]
 //
 // Each case is one shipped config (a study or a suite, from configs/ and configs/examples/)

@@ -10,8 +10,8 @@
 // Measured (3,072 spheres, 1 s of settling): 0.6458 at mu = 0 (0.647 after 3 s), 0.5747 at
 // mu = 0.5 (0.5753 after 1.4 s); coordination numbers 4.49 and 4.10. About 80 s on one core.
 //
-// Scene: the pour-periodic benchmark (study/scenes/pour_periodic.h, 12 layers of the jittered
-// 16 × 16 lattice of study/scenes/settle_demo.h: 3,072 spheres of r = 5 mm in a 0.2 m × 0.2 m
+// Scene: the pour-periodic benchmark (engine/scenes/pour_periodic.h, 12 layers of the jittered
+// 16 × 16 lattice of engine/scenes/settle_demo.h: 3,072 spheres of r = 5 mm in a 0.2 m × 0.2 m
 // box periodic in x and y, floor z = 0, dt = 1e-5 s, e = 0.5 pair damping). The frictional run
 // is that scene unchanged (mu = 0.5); the frictionless run overrides the grain-grain pair with
 // mu = 0 and no shear dashpot (the floor keeps the scene's law; it lies outside the measured
@@ -26,9 +26,9 @@
 #include <vector>
 
 #include "engine/world.h"
-#include "study/metrics/solid_fraction.h"
-#include "study/scenes/pour_periodic.h"
-#include "study/scenes/settle_demo.h"
+#include "study/lab/metrics/solid_fraction.h"
+#include "engine/scenes/pour_periodic.h"
+#include "engine/scenes/settle_demo.h"
 
 namespace interlock {
 namespace {

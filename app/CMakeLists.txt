@@ -1,0 +1,24 @@
+# app/: the `interlock` executable — its command line (CLI11) and one file per subcommand. It is
+# the only folder that sees both the study layer and the reports.
+#
+# The default study of `interlock demo` (a small gradation optimization), compiled in.
+set(INTERLOCK_DEFAULT_STUDY_FILE ${PROJECT_SOURCE_DIR}/configs/optimize-demo.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${INTERLOCK_DEFAULT_STUDY_FILE})
+file(READ ${INTERLOCK_DEFAULT_STUDY_FILE} INTERLOCK_DEFAULT_STUDY)
+configure_file(default_study_text.h.in
+               ${PROJECT_BINARY_DIR}/generated/app/default_study_text.h @ONLY)
+
+add_executable(interlock
+  main.cc
+  bench_command.cc
+  demo_command.cc
+  morphology_command.cc
+  study_commands.cc
+  stop_signals.cc
+  store_errors.cc
+  suite.cc
+)
+target_include_directories(interlock PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+add_dependencies(interlock interlock_version)
+target_link_libraries(interlock PRIVATE interlock_study interlock_scenes interlock_reports
+                      CLI11::CLI11 fmt::fmt)

@@ -1,0 +1,282 @@
+#include "study/protocols/compression/compression.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "engine/error.h"
+#include "engine/world.h"
+#include "study/lab/geogrid/tx_patches.h"
+#include "study/protocols/shared/geogrid_specimen.h"
+#include "study/virtual_test/run_validity.h"
+
+namespace interlock {
+namespace {
+
+// `arched` needs the junctions' deflection this close to the arch mode (cosine similarity).
+constexpr double kArchedCoherence = 0.8;
+
+struct CompressionOptions {
+  GeogridSpecimen specimen;
+  int nx = 5;
+  int ny = 4;
+  double strain = 0.05;
+  int push_steps = 50'000;
+  int hold_steps = 0;
+  double perturbation = 0.0;      // [m]; set from the sphere radius when not given
+  double buckle_threshold = 0.0;  // [m]; likewise
+  bool gravity = false;
+  double local_damping = 0.7;
+  double mass_scale = 1.0;
+  double time_step_safety = 0.8;
+  int samples = 50;
+  int threads = 1;
+};
+
+CompressionOptions Read(const nlohmann::json& p, const std::string& pointer,
+                        std::vector<ConfigIssue>* issues) {
+  ParameterReader r(p, pointer, issues);
+  CompressionOptions o;
+  o.specimen = ReadGeogridSpecimen(r);
+  const double radius = o.specimen.product.sphere_radius;
+  o.nx = r.Integer("nx", o.nx, 1, 200);
+  o.ny = r.Integer("ny", o.ny, 1, 200);
+  o.strain = r.Positive("strain", o.strain, 0.5);
+  o.push_steps = r.Integer("push_steps", o.push_steps, 1, 2'000'000'000);
+  o.hold_steps = r.Integer("hold_steps", o.hold_steps, 0, 2'000'000'000);
+  o.perturbation = r.Number("perturbation", 0.01 * radius, 0.0, 1.0);
+  o.buckle_threshold = r.Positive("buckle_threshold", 5.0 * radius, 10.0);
+  o.gravity = r.Boolean("gravity", o.gravity);
+  o.local_damping = r.Number("local_damping", o.local_damping, 0.0, 0.99);
+  o.mass_scale = r.Positive("mass_scale", o.mass_scale, 1e12);
+  o.time_step_safety = ReadTimeStepFraction(r, "time_step_safety", o.time_step_safety);
+  o.samples = r.Integer("samples", o.samples, 1, 100'000);
+  o.threads = r.Integer("threads", o.threads, 0, 1024);
+  r.RejectUnknownKeys();
+  return o;
+}
+
+// Uniform in [−1, 1) from the generator's bits alone, the same on every platform (as the
+// analytic test draws its noise).
+double Symmetric(std::mt19937_64& rng) {
+  return 2.0 * (static_cast<double>(rng() >> 11) * 0x1.0p-53) - 1.0;
+}
+
+struct OutOfPlane {
+  double all = 0.0;        // max |z − z0| over every sphere [m]
+  double junction = 0.0;   // over the free junctions [m]
+  double coherence = 0.0;  // |cosine| between the free junctions' z − z0 and the arch mode
+};
+
+// The first buckling mode of a strip clamped at x = 0 and x = L: (1 − cos(2πx/L))/2 (Timoshenko
+// & Gere, Theory of Elastic Stability: the column with both ends built in).
+double ArchMode(double x, double length) {
+  return 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * x / length));
+}
+
+OutOfPlane MeasureOutOfPlane(const Bodies& b, const std::vector<double>& z0_by_id,
+                             const std::vector<double>& x0_by_id,
+                             const std::vector<bool>& free_junction, double length) {
+  OutOfPlane m;
+  double dot = 0.0, dz_sq = 0.0, mode_sq = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const BodyId id = b.id[i];
+    const double dz = b.position[i].z - z0_by_id[id];
+    m.all = std::max(m.all, std::abs(dz));
+    if (!free_junction[id]) continue;
+    const double mode = ArchMode(x0_by_id[id], length);
+    m.junction = std::max(m.junction, std::abs(dz));
+    dot += dz * mode;
+    dz_sq += dz * dz;
+    mode_sq += mode * mode;
+  }
+  m.coherence = dz_sq > 0.0 && mode_sq > 0.0 ? std::abs(dot) / std::sqrt(dz_sq * mode_sq) : 0.0;
+  return m;
+}
+
+// Seconds per sphere-step, measured: the default push (50,000 steps of the 1,792-sphere 5 × 4
+// TX190L patch) took 15-25 s on one core of the build machine shared with other work.
+constexpr double kSecondsPerSphereStep = 2.2e-7;
+
+}  // namespace
+
+std::vector<ConfigIssue> CompressionTest::Check(const nlohmann::json& parameters,
+                                                const std::string& pointer) const {
+  std::vector<ConfigIssue> issues;
+  Read(parameters, pointer, &issues);
+  return issues;
+}
+
+std::vector<std::string> CompressionTest::Estimates() const {
+  return {"estimated_steps", "estimated_cost"};
+}
+
+std::map<std::string, double> CompressionTest::Estimate(const nlohmann::json& parameters) const {
+  std::vector<ConfigIssue> issues;
+  const CompressionOptions o = Read(parameters, "", &issues);
+  if (!issues.empty()) return {};  // an invalid point has no estimate (Check() says why)
+  try {
+    const geogrid::GeogridGeometry g = geogrid::GenerateFinitePatch(o.specimen.product, o.nx, o.ny);
+    // The push and the hold are counted in steps, whatever the time step.
+    const double steps = static_cast<double>(o.push_steps) + o.hold_steps;
+    return {{"estimated_steps", steps},
+            {"estimated_cost", steps * static_cast<double>(g.size()) * kSecondsPerSphereStep}};
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
+std::vector<std::string> CompressionTest::Metrics() const {
+  return {"max_out_of_plane",
+          "junction_out_of_plane",
+          "arch_coherence",
+          "arch_ratio",
+          "buckled",
+          "arched",
+          "in_plane_shortening",
+          "strain",
+          "peak_force",
+          "final_force",
+          "broken_bonds",
+          "sphere_count",
+          "steps",
+          "radius_multiplier",
+          "time_step"};
+}
+
+TestOutcome CompressionTest::Run(const nlohmann::json& parameters, std::uint64_t seed) const {
+  TestOutcome out;
+  const CompressionOptions o = Read(parameters, "", nullptr);
+  const GeogridSpecimen& s = o.specimen;
+  geogrid::GeogridGeometry g;
+  try {
+    g = geogrid::GenerateFinitePatch(s.product, o.nx, o.ny);
+  } catch (const InputError& e) {
+    out.status = EvaluationStatus::kFailed;
+    out.message = kBadInputPrefix + std::string(e.what());
+    return out;
+  }
+  const double length = o.nx * s.product.rib_length;  // junction centre to junction centre
+  // The imperfection, from the seed alone (common random numbers across design points).
+  std::mt19937_64 rng(seed);
+  for (Vec3& x : g.position) x.z += o.perturbation * Symmetric(rng);
+
+  WorldOptions wo;
+  wo.gravity = o.gravity ? Vec3{0.0, 0.0, -9.81} : Vec3{0.0, 0.0, 0.0};
+  wo.local_damping = o.local_damping;
+  wo.mass_scale = o.mass_scale;
+  wo.time_step_safety = o.time_step_safety;
+  wo.threads = o.threads;
+  const Vec3 margin{s.product.rib_length, s.product.rib_length, length};
+  World world(wo, Domain{g.box_lower - margin, g.box_upper + margin, {false, false, false}});
+  const MaterialId material = world.AddMaterial(s.material);
+  const BondTypeId bond_type = world.AddBondType(s.bond);
+  std::vector<bool> clamped(g.size(), false);
+  for (std::uint32_t j : g.minus_x_edge) clamped[j] = true;
+  for (std::uint32_t j : g.plus_x_edge) clamped[j] = true;
+  std::vector<BodyId> ids;
+  std::vector<double> z0_by_id(g.size()), x0_by_id(g.size());
+  std::vector<bool> free_junction(g.size(), false);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    SphereSpec spec;
+    spec.position = g.position[i];
+    spec.radius = g.radius[i];
+    spec.material = material;
+    spec.kinematic = clamped[i];
+    ids.push_back(world.AddSphere(spec));
+    // A fresh world numbers its bodies 0, 1, ...; junctions come first (geogrid_geometry.h).
+    z0_by_id.at(ids.back()) = g.position[i].z;
+    x0_by_id.at(ids.back()) = g.position[i].x;
+    free_junction.at(ids.back()) = i < g.junction_count && !clamped[i];
+  }
+  for (const auto& [a, b] : g.bonds) world.AddBond(ids[a], ids[b], bond_type);
+  try {
+    world.Prepare();
+  } catch (const InputError& e) {
+    out.status = EvaluationStatus::kFailed;
+    out.message = kBadInputPrefix + std::string(e.what());
+    return out;
+  }
+  const double dt = world.time_step();
+  const double shortening = o.strain * length;
+  const double speed = shortening / (o.push_steps * dt);
+  for (std::uint32_t j : g.plus_x_edge) world.SetBodyVelocity(ids[j], {-speed, 0.0, 0.0});
+
+  TimeSeries bulge{
+      "out_of_plane_vs_shortening", "shortening [m]", "max out of plane [m]", {0.0}, {0.0}};
+  TimeSeries force{"force_vs_shortening", "shortening [m]", "force [N]", {0.0}, {0.0}};
+  double peak_force = 0.0, final_force = 0.0;
+  // Compressive reaction on the clamped −x junctions: at rest, local damping leaves their force
+  // untouched (it acts against the velocity's sign).
+  auto reaction = [&] {
+    double fx = 0.0;
+    for (std::uint32_t j : g.minus_x_edge) fx += world.bodies().force[world.IndexOf(ids[j])].x;
+    return -fx;
+  };
+  const std::int64_t total = static_cast<std::int64_t>(o.push_steps) + o.hold_steps;
+  const std::int64_t stride = std::max<std::int64_t>(1, total / o.samples);
+  while (world.step_count() < total) {
+    const std::int64_t step = world.step_count();
+    // Chunks end exactly at the end of the push, where the +x edge stops.
+    const std::int64_t end = step < o.push_steps
+                                 ? std::min<std::int64_t>(o.push_steps, step + stride)
+                                 : std::min<std::int64_t>(total, step + stride);
+    const RunStatus status = world.Run(end - step);
+    if (!status.ok()) {
+      out.status = EvaluationStatus::kFailed;
+      out.message = "the compression run failed: " + status.message;
+      return out;
+    }
+    if (world.step_count() == o.push_steps) {
+      for (std::uint32_t j : g.plus_x_edge) world.SetBodyVelocity(ids[j], {});
+    }
+    const double moved =
+        speed * dt * static_cast<double>(std::min<std::int64_t>(world.step_count(), o.push_steps));
+    final_force = reaction();
+    peak_force = std::max(peak_force, final_force);
+    const double out_of_plane =
+        MeasureOutOfPlane(world.bodies(), z0_by_id, x0_by_id, free_junction, length).all;
+    bulge.x.push_back(moved);
+    bulge.y.push_back(out_of_plane);
+    if (out_of_plane > length) {
+      // Validity (compression_test.h): an inextensible arch of the whole shortening rises
+      // √(4·L·ΔL)/π, 0.14 L at 5% strain; a sphere a patch length out of plane blew up.
+      RunValidity validity;
+      validity.Require(false, fmt::format("a sphere is {:.3g} m out of plane after a shortening "
+                                          "of {:.3g} m, more than the patch length {:.3g} m: the "
+                                          "patch blew up",
+                                          out_of_plane, moved, length));
+      validity.ApplyTo(out);
+      return out;
+    }
+    force.x.push_back(moved);
+    force.y.push_back(final_force);
+  }
+
+  const OutOfPlane m = MeasureOutOfPlane(world.bodies(), z0_by_id, x0_by_id, free_junction, length);
+  const double coherence = m.coherence;
+  auto& r = out.metrics;
+  r["max_out_of_plane"] = m.all;
+  r["junction_out_of_plane"] = m.junction;
+  r["arch_coherence"] = coherence;
+  r["arch_ratio"] = m.all / length;
+  r["buckled"] = m.all > o.buckle_threshold ? 1.0 : 0.0;
+  r["arched"] = m.junction > o.buckle_threshold && coherence > kArchedCoherence ? 1.0 : 0.0;
+  r["in_plane_shortening"] = shortening;
+  r["strain"] = o.strain;
+  r["peak_force"] = peak_force;
+  r["final_force"] = final_force;
+  r["broken_bonds"] = static_cast<double>(world.BrokenBondCount());
+  r["sphere_count"] = static_cast<double>(g.size());
+  r["steps"] = static_cast<double>(world.step_count());
+  r["radius_multiplier"] = s.bond.radius_multiplier;
+  r["time_step"] = dt;
+  out.series.push_back(std::move(bulge));
+  out.series.push_back(std::move(force));
+  return out;
+}
+
+}  // namespace interlock
