@@ -15,38 +15,9 @@
 namespace interlock::optimizers {
 namespace {
 
-// name, global, needs_local, inequality_constraints, uses_population, stochastic,
-// usable_as_local. Properties from the NLopt manual ("NLopt Algorithms"); population applies to
-// the algorithms whose source reads nlopt_get_population (CRS, ISRES, ESCH, MLSL).
-constexpr AlgorithmInfo kAlgorithms[] = {
-    {"LN_COBYLA", false, false, true, false, false, true},
-    {"LN_BOBYQA", false, false, false, false, false, true},
-    {"LN_NELDERMEAD", false, false, false, false, false, true},
-    {"LN_SBPLX", false, false, false, false, false, true},
-    {"LN_PRAXIS", false, false, false, false, true, true},
-    {"LN_NEWUOA_BOUND", false, false, false, false, false, true},
-    // NEWUOA proper ignores bounds; the objective still sees only clipped points.
-    {"LN_NEWUOA", false, false, false, false, false, true},
-    {"GN_DIRECT", true, false, false, false, false, false},
-    {"GN_DIRECT_L", true, false, false, false, false, false},
-    {"GN_DIRECT_L_RAND", true, false, false, false, true, false},
-    {"GN_ORIG_DIRECT", true, false, true, false, false, false},
-    {"GN_ORIG_DIRECT_L", true, false, true, false, false, false},
-    {"GN_AGS", true, false, true, false, false, false},
-    {"GN_CRS2_LM", true, false, false, true, true, false},
-    {"GN_ISRES", true, false, true, true, true, false},
-    {"GN_ESCH", true, false, false, true, true, false},
-    {"G_MLSL_LDS", true, true, false, true, false, false},
-    {"G_MLSL", true, true, false, true, true, false},
-    {"AUGLAG", false, true, true, false, false, false},
-    // Penalizes equality constraints only (none are offered here) and hands inequality
-    // constraints to its local algorithm, which must take them.
-    {"AUGLAG_EQ", false, true, true, false, false, false},
-};
-
 std::string JoinNames(bool (*keep)(const AlgorithmInfo&)) {
   std::string names;
-  for (const AlgorithmInfo& info : kAlgorithms) {
+  for (const AlgorithmInfo& info : SupportedAlgorithms()) {
     if (!keep(info)) continue;
     if (!names.empty()) names += ", ";
     names += info.name;
@@ -427,15 +398,6 @@ const char* TerminationName(Termination termination) {
       return "failure";
   }
   return "unknown";
-}
-
-std::span<const AlgorithmInfo> SupportedAlgorithms() { return kAlgorithms; }
-
-const AlgorithmInfo* FindAlgorithm(std::string_view name) {
-  for (const AlgorithmInfo& info : kAlgorithms) {
-    if (info.name == name) return &info;
-  }
-  return nullptr;
 }
 
 void SearchOptions::Validate(std::size_t constraint_count) const {

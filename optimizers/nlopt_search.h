@@ -67,6 +67,7 @@
 #include <vector>
 
 #include "optimizers/design_space.h"
+#include "optimizers/nlopt_algorithms.h"
 
 namespace interlock::optimizers {
 
@@ -103,22 +104,6 @@ enum class Termination {
 // Human form: "success", "stopval reached", "ftol_rel reached", "xtol_rel reached",
 // "maxeval reached", "maxtime reached", "roundoff limited", "forced stop", "failure".
 const char* TerminationName(Termination termination);
-
-// What the adapter knows of each algorithm it accepts.
-struct AlgorithmInfo {
-  std::string_view name;                // NLopt's name, e.g. "LN_COBYLA"
-  bool global = false;                  // explores the whole box; ignores the initial point
-  bool needs_local = false;             // drives a local_algorithm (G_MLSL*, AUGLAG*)
-  bool inequality_constraints = false;  // accepts constraints
-  bool uses_population = false;         // SearchOptions::population applies
-  bool stochastic = false;              // draws from NLopt's generator (seed applies)
-  bool usable_as_local = false;         // may be a local_algorithm
-};
-
-// Every algorithm SearchOptions accepts, in a fixed order.
-std::span<const AlgorithmInfo> SupportedAlgorithms();
-// The entry for `name`, or nullptr.
-const AlgorithmInfo* FindAlgorithm(std::string_view name);
 
 struct SearchOptions {
   // NLopt's name of the algorithm (one of SupportedAlgorithms()).

@@ -18,7 +18,6 @@ add_library(interlock_config STATIC
   config_error.cc
   config_file.cc
   json_limits.cc
-  nlopt_algorithms.cc
   schema_validator.cc
   study_parser.cc
   study_spec.cc

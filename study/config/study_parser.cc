@@ -10,7 +10,7 @@
 #include "study/text/closest_name.h"
 #include "study/config/config_file.h"
 #include "study/text/json_text.h"
-#include "study/config/nlopt_algorithms.h"
+#include "optimizers/nlopt_algorithms.h"
 #include "study/config/study_schema_text.h"
 
 namespace interlock {
@@ -279,19 +279,16 @@ SweepSpec ParseSweep(const json& object, std::vector<ConfigIssue>& issues) {
   return sweep;
 }
 
-// Algorithms that read nlopt_set_population.
-bool UsesPopulation(const std::string& algorithm) {
-  return algorithm == "GN_CRS2_LM" || algorithm == "GN_ISRES" || algorithm == "GN_ESCH" ||
-         algorithm == "G_MLSL" || algorithm == "G_MLSL_LDS";
-}
-
 std::string AlgorithmRule(const std::string& name) {
-  if (IsGradientNloptAlgorithm(name)) {
+  if (optimizers::IsGradientAlgorithm(name)) {
     return "is gradient-based, and a DEM objective has no gradient: use a derivative-free "
            "algorithm (LN_*, GN_*)";
   }
   std::string rule = "unknown NLopt algorithm (known:";
-  const std::vector<std::string> names = NloptAlgorithmNames();
+  std::vector<std::string> names;
+  for (const optimizers::AlgorithmInfo& info : optimizers::SupportedAlgorithms()) {
+    names.emplace_back(info.name);
+  }
   for (const std::string& known : names) rule += " " + known;
   rule += "; or gp_ei, Interlock's Gaussian-process search)";
   const std::string closest = ClosestName(name, names);
@@ -340,7 +337,8 @@ SearchSpec ParseSearch(const json& object, const DesignSpec& design,
       }
     }
   }
-  const NloptAlgorithmInfo* info = surrogate ? nullptr : FindNloptAlgorithm(search.algorithm);
+  const optimizers::AlgorithmInfo* info =
+      surrogate ? nullptr : optimizers::FindAlgorithm(search.algorithm);
   if (surrogate) {
     // Checked above; the NLopt rules below do not apply.
   } else if (info == nullptr) {
@@ -355,11 +353,11 @@ SearchSpec ParseSearch(const json& object, const DesignSpec& design,
                           " (only G_MLSL, G_MLSL_LDS, AUGLAG and AUGLAG_EQ take one)"});
   }
   if (info != nullptr && info->needs_local && !search.local_algorithm.empty()) {
-    const NloptAlgorithmInfo* local = FindNloptAlgorithm(search.local_algorithm);
+    const optimizers::AlgorithmInfo* local = optimizers::FindAlgorithm(search.local_algorithm);
     if (local == nullptr) {
       issues.push_back({r.At("local_algorithm"), CompactJson(search.local_algorithm),
                         AlgorithmRule(search.local_algorithm)});
-    } else if (local->global || local->needs_local) {
+    } else if (!local->usable_as_local) {
       issues.push_back({r.At("local_algorithm"), CompactJson(search.local_algorithm),
                         "must be a local algorithm (LN_*), e.g. \"LN_BOBYQA\""});
     }
@@ -383,7 +381,7 @@ SearchSpec ParseSearch(const json& object, const DesignSpec& design,
       search.constraints.push_back(std::move(constraint));
     }
   }
-  if (search.population > 0 && !UsesPopulation(search.algorithm) && info != nullptr) {
+  if (search.population > 0 && info != nullptr && !info->uses_population) {
     issues.push_back({r.At("population"), std::to_string(search.population),
                       "not used by " + search.algorithm +
                           " (only GN_CRS2_LM, GN_ISRES, GN_ESCH, G_MLSL and G_MLSL_LDS)"});
