@@ -9,18 +9,6 @@
 
 namespace interlock::optimizers {
 
-const char* VariableKindName(VariableKind kind) {
-  switch (kind) {
-    case VariableKind::kContinuous:
-      return "continuous";
-    case VariableKind::kInteger:
-      return "integer";
-    case VariableKind::kCategorical:
-      return "categorical";
-  }
-  return "unknown";
-}
-
 double DesignVariable::LowerBound() const {
   return kind == VariableKind::kCategorical ? 0.0 : lower;
 }

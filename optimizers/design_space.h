@@ -21,12 +21,9 @@
 #include <string_view>
 #include <vector>
 
+#include "optimizers/variable_kind.h"
+
 namespace interlock::optimizers {
-
-enum class VariableKind { kContinuous, kInteger, kCategorical };
-
-// "continuous", "integer", "categorical".
-const char* VariableKindName(VariableKind kind);
 
 struct DesignVariable {
   std::string name;  // unique within its space; used in every message about it

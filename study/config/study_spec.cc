@@ -16,17 +16,7 @@ const char* ToString(StudyKind kind) {
   return "?";
 }
 
-const char* ToString(VariableKind kind) {
-  switch (kind) {
-    case VariableKind::kContinuous:
-      return "continuous";
-    case VariableKind::kInteger:
-      return "integer";
-    case VariableKind::kCategorical:
-      return "categorical";
-  }
-  return "?";
-}
+const char* ToString(VariableKind kind) { return optimizers::VariableKindName(kind); }
 
 const char* ToString(SweepMethod method) {
   switch (method) {

@@ -12,10 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "optimizers/variable_kind.h"
+
 namespace interlock {
 
 enum class StudyKind { kSingle, kSweep, kOptimize, kCalibrate };
-enum class VariableKind { kContinuous, kInteger, kCategorical };
+// One definition with the optimizers' design variables (optimizers/variable_kind.h).
+using optimizers::VariableKind;
 enum class SweepMethod { kGrid, kLatinHypercube };
 enum class ObjectiveSense { kMinimize, kMaximize };
 

@@ -15,9 +15,7 @@ opt::DesignSpace ToDesignSpace(const StudySpec& spec) {
   for (const VariableSpec& v : spec.design.variables) {
     opt::DesignVariable d;
     d.name = v.name;
-    d.kind = v.kind == VariableKind::kContinuous ? opt::VariableKind::kContinuous
-             : v.kind == VariableKind::kInteger  ? opt::VariableKind::kInteger
-                                                 : opt::VariableKind::kCategorical;
+    d.kind = v.kind;  // the same enum (optimizers/variable_kind.h)
     d.lower = v.lower;
     d.upper = v.upper;
     d.initial = v.initial;
