@@ -2,7 +2,6 @@
 add_library(interlock_engine
   bodies.cc
   contact_properties.cc
-  format.cc
   neighbor_search.cc
   snapshot.cc
   walls.cc

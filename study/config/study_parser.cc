@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <map>
 #include <set>
@@ -11,6 +10,7 @@
 #include "study/config/config_file.h"
 #include "study/text/json_text.h"
 #include "optimizers/nlopt_algorithms.h"
+#include "engine/format.h"
 #include "study/config/study_schema_text.h"
 
 namespace interlock {
@@ -139,10 +139,8 @@ void CheckPlannedRuns(const StudySpec& spec, std::vector<ConfigIssue>& issues) {
             confirm_replicates;
   }
   if (runs > kMaxPlannedRuns) {
-    char planned[32];
-    std::snprintf(planned, sizeof planned, "%.3g", runs);
     issues.push_back({where, "",
-                      std::string("the study would plan up to ") + planned +
+                      "the study would plan up to " + FormatNumber(runs) +
                           " test runs (design points x replicates); at most 1e+06 are allowed"});
   }
 }

@@ -19,6 +19,7 @@ add_executable(engine_tests
   free_rotation_test.cc
   clump_lanes_test.cc
   bond_lanes_test.cc
+  format_test.cc
 )
 target_link_libraries(engine_tests PRIVATE interlock_scenes interlock_lab_metrics GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)

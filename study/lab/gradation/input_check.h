@@ -3,20 +3,17 @@
 #pragma once
 
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <string_view>
 
 #include "engine/error.h"
+#include "engine/format.h"
 
 namespace interlock::gradation {
 
-// A value as the user would write it: up to 6 significant digits, no trailing zeros.
-inline std::string Number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", value);
-  return text;
-}
+// A value in a message, spelt as everywhere else (engine/format.h: every digit the value
+// needs, "1e+12" and "1e-06" for large and small ones).
+inline std::string Number(double value) { return FormatNumber(value); }
 
 // "prefix/name", or "name" when the prefix is empty.
 inline std::string Path(std::string_view prefix, std::string_view name) {
