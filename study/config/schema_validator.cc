@@ -245,29 +245,44 @@ std::vector<ConfigIssue> SchemaValidator::Validate(const json& instance) const {
   return issues;
 }
 
+void SchemaValidator::AddIssue(std::vector<Found>& found, std::string at, const json* value,
+                               std::string rule, bool discriminating) {
+  Found f;
+  f.issue = {std::move(at), value ? CompactJson(*value) : std::string(), std::move(rule)};
+  f.discriminating = discriminating;
+  f.depth = PointerDepth(f.issue.pointer);
+  found.push_back(std::move(f));
+}
+
+// One instance against one schema: the keywords in a fixed order (the order of the issues),
+// each group of keywords a step of its own.
 void SchemaValidator::Check(const json& schema, const json& instance, const std::string& pointer,
                             int ref_depth, std::vector<Found>& found) const {
-  auto add = [&](std::string at, const json* value, std::string rule, bool discriminating) {
-    Found f;
-    f.issue = {std::move(at), value ? CompactJson(*value) : std::string(), std::move(rule)};
-    f.discriminating = discriminating;
-    f.depth = PointerDepth(f.issue.pointer);
-    found.push_back(std::move(f));
-  };
-
   if (schema.is_boolean()) {
-    if (!schema.get<bool>()) add(pointer, &instance, "no value is allowed here", true);
+    if (!schema.get<bool>()) AddIssue(found, pointer, &instance, "no value is allowed here", true);
     return;
   }
 
   if (const auto ref = schema.find("$ref"); ref != schema.end()) {
     if (ref_depth >= kMaxRefDepth) {
-      add(pointer, &instance, "schema $ref chain too deep (a loop in the schema)", false);
+      AddIssue(found, pointer, &instance, "schema $ref chain too deep (a loop in the schema)",
+               false);
     } else {
       Check(Resolve(ref->get<std::string>()), instance, pointer, ref_depth + 1, found);
     }
   }
 
+  CheckValueKeywords(schema, instance, pointer, found);
+  if (instance.is_number()) CheckNumberBounds(schema, instance, pointer, found);
+  if (instance.is_string()) CheckString(schema, instance, pointer, found);
+  if (instance.is_array()) CheckArray(schema, instance, pointer, ref_depth, found);
+  if (instance.is_object()) CheckObject(schema, instance, pointer, ref_depth, found);
+  CheckCombinators(schema, instance, pointer, ref_depth, found);
+}
+
+// type, enum and const: the discriminating keywords (Found::discriminating).
+void SchemaValidator::CheckValueKeywords(const json& schema, const json& instance,
+                                         const std::string& pointer, std::vector<Found>& found) {
   if (const auto type = schema.find("type"); type != schema.end()) {
     const json names = type->is_array() ? *type : json::array({*type});
     bool matched = false;
@@ -281,7 +296,7 @@ void SchemaValidator::Check(const json& schema, const json& instance, const std:
           wanted.size() == 1 && wanted[0] == "integer" && instance.is_number()
               ? "must be an integer"
               : "must be of type " + Join(wanted, " or ") + " (found " + TypeOf(instance) + ")";
-      add(pointer, &instance, std::move(rule), true);
+      AddIssue(found, pointer, &instance, std::move(rule), true);
     }
   }
 
@@ -300,121 +315,140 @@ void SchemaValidator::Check(const json& schema, const json& instance, const std:
         const std::string closest = ClosestName(instance.get<std::string>(), strings);
         if (!closest.empty()) rule += "; did you mean \"" + closest + "\"?";
       }
-      add(pointer, &instance, std::move(rule), true);
+      AddIssue(found, pointer, &instance, std::move(rule), true);
     }
   }
 
   if (const auto value = schema.find("const"); value != schema.end()) {
     if (!JsonEqual(*value, instance))
-      add(pointer, &instance, "must be " + CompactJson(*value), true);
+      AddIssue(found, pointer, &instance, "must be " + CompactJson(*value), true);
   }
+}
 
-  if (instance.is_number()) {
-    struct Bound {
-      const char* keyword;
-      const char* op;
-      bool (*fails)(int comparison);
-    };
-    static constexpr Bound kBounds[] = {
-        {"minimum", ">=", [](int c) { return c < 0; }},
-        {"maximum", "<=", [](int c) { return c > 0; }},
-        {"exclusiveMinimum", ">", [](int c) { return c <= 0; }},
-        {"exclusiveMaximum", "<", [](int c) { return c >= 0; }},
-    };
-    for (const Bound& bound : kBounds) {
-      if (const auto limit = schema.find(bound.keyword); limit != schema.end()) {
-        if (bound.fails(CompareNumbers(instance, *limit))) {
-          add(pointer, &instance, std::string("must be ") + bound.op + " " + Number(*limit), false);
-        }
+// minimum, maximum, exclusiveMinimum, exclusiveMaximum.
+void SchemaValidator::CheckNumberBounds(const json& schema, const json& instance,
+                                        const std::string& pointer, std::vector<Found>& found) {
+  struct Bound {
+    const char* keyword;
+    const char* op;
+    bool (*fails)(int comparison);
+  };
+  static constexpr Bound kBounds[] = {
+      {"minimum", ">=", [](int c) { return c < 0; }},
+      {"maximum", "<=", [](int c) { return c > 0; }},
+      {"exclusiveMinimum", ">", [](int c) { return c <= 0; }},
+      {"exclusiveMaximum", "<", [](int c) { return c >= 0; }},
+  };
+  for (const Bound& bound : kBounds) {
+    if (const auto limit = schema.find(bound.keyword); limit != schema.end()) {
+      if (bound.fails(CompareNumbers(instance, *limit))) {
+        AddIssue(found, pointer, &instance,
+                 std::string("must be ") + bound.op + " " + Number(*limit), false);
       }
     }
   }
+}
 
-  if (instance.is_string()) {
-    const std::string& text = instance.get_ref<const std::string&>();
-    const std::size_t length = CodePoints(text);
-    if (const auto min = schema.find("minLength"); min != schema.end()) {
-      const auto n = min->get<std::size_t>();
-      if (length < n) {
-        add(pointer, &instance,
-            n == 1 ? "must not be empty" : "must have at least " + Plural(n, "character"), false);
-      }
+// minLength, maxLength (in code points) and pattern (with its x-pattern-rule message).
+void SchemaValidator::CheckString(const json& schema, const json& instance,
+                                  const std::string& pointer, std::vector<Found>& found) const {
+  const std::string& text = instance.get_ref<const std::string&>();
+  const std::size_t length = CodePoints(text);
+  if (const auto min = schema.find("minLength"); min != schema.end()) {
+    const auto n = min->get<std::size_t>();
+    if (length < n) {
+      AddIssue(found, pointer, &instance,
+               n == 1 ? "must not be empty" : "must have at least " + Plural(n, "character"),
+               false);
     }
-    if (const auto max = schema.find("maxLength"); max != schema.end()) {
-      const auto n = max->get<std::size_t>();
-      if (length > n) add(pointer, &instance, "must have at most " + Plural(n, "character"), false);
+  }
+  if (const auto max = schema.find("maxLength"); max != schema.end()) {
+    const auto n = max->get<std::size_t>();
+    if (length > n)
+      AddIssue(found, pointer, &instance, "must have at most " + Plural(n, "character"), false);
+  }
+  if (const auto pattern = schema.find("pattern"); pattern != schema.end()) {
+    const std::string& source = pattern->get_ref<const std::string&>();
+    if (!std::regex_search(text, patterns_.at(source))) {
+      const auto rule = schema.find("x-pattern-rule");
+      AddIssue(found, pointer, &instance,
+               rule != schema.end() && rule->is_string()
+                   ? rule->get<std::string>()
+                   : "must match the pattern " + CompactJson(*pattern),
+               false);
     }
-    if (const auto pattern = schema.find("pattern"); pattern != schema.end()) {
-      const std::string& source = pattern->get_ref<const std::string&>();
-      if (!std::regex_search(text, patterns_.at(source))) {
-        const auto rule = schema.find("x-pattern-rule");
-        add(pointer, &instance,
-            rule != schema.end() && rule->is_string()
-                ? rule->get<std::string>()
-                : "must match the pattern " + CompactJson(*pattern),
-            false);
+  }
+}
+
+// minItems, maxItems and items.
+void SchemaValidator::CheckArray(const json& schema, const json& instance,
+                                 const std::string& pointer, int ref_depth,
+                                 std::vector<Found>& found) const {
+  if (const auto min = schema.find("minItems"); min != schema.end()) {
+    const auto n = min->get<std::size_t>();
+    if (instance.size() < n)
+      AddIssue(found, pointer, &instance, "must have at least " + Plural(n, "item"), false);
+  }
+  if (const auto max = schema.find("maxItems"); max != schema.end()) {
+    const auto n = max->get<std::size_t>();
+    if (instance.size() > n)
+      AddIssue(found, pointer, &instance, "must have at most " + Plural(n, "item"), false);
+  }
+  if (const auto items = schema.find("items"); items != schema.end()) {
+    for (std::size_t i = 0; i < instance.size(); ++i) {
+      Check(*items, instance[i], ChildPointer(pointer, i), ref_depth, found);
+    }
+  }
+}
+
+// properties, required and additionalProperties (an unknown key with "did you mean").
+void SchemaValidator::CheckObject(const json& schema, const json& instance,
+                                  const std::string& pointer, int ref_depth,
+                                  std::vector<Found>& found) const {
+  const auto properties = schema.find("properties");
+  if (properties != schema.end()) {
+    for (auto it = properties->begin(); it != properties->end(); ++it) {
+      if (const auto member = instance.find(it.key()); member != instance.end()) {
+        Check(it.value(), *member, ChildPointer(pointer, it.key()), ref_depth, found);
       }
     }
   }
-
-  if (instance.is_array()) {
-    if (const auto min = schema.find("minItems"); min != schema.end()) {
-      const auto n = min->get<std::size_t>();
-      if (instance.size() < n)
-        add(pointer, &instance, "must have at least " + Plural(n, "item"), false);
-    }
-    if (const auto max = schema.find("maxItems"); max != schema.end()) {
-      const auto n = max->get<std::size_t>();
-      if (instance.size() > n)
-        add(pointer, &instance, "must have at most " + Plural(n, "item"), false);
-    }
-    if (const auto items = schema.find("items"); items != schema.end()) {
-      for (std::size_t i = 0; i < instance.size(); ++i) {
-        Check(*items, instance[i], ChildPointer(pointer, i), ref_depth, found);
+  if (const auto required = schema.find("required"); required != schema.end()) {
+    for (const json& name : *required) {
+      const std::string& key = name.get_ref<const std::string&>();
+      if (!instance.contains(key)) {
+        AddIssue(found, ChildPointer(pointer, key), nullptr,
+                 "required key '" + key + "' is missing", false);
       }
     }
   }
-
-  if (instance.is_object()) {
-    const auto properties = schema.find("properties");
+  if (const auto additional = schema.find("additionalProperties"); additional != schema.end()) {
+    std::vector<std::string> allowed;
     if (properties != schema.end()) {
-      for (auto it = properties->begin(); it != properties->end(); ++it) {
-        if (const auto member = instance.find(it.key()); member != instance.end()) {
-          Check(it.value(), *member, ChildPointer(pointer, it.key()), ref_depth, found);
-        }
-      }
+      for (auto it = properties->begin(); it != properties->end(); ++it)
+        allowed.push_back(it.key());
     }
-    if (const auto required = schema.find("required"); required != schema.end()) {
-      for (const json& name : *required) {
-        const std::string& key = name.get_ref<const std::string&>();
-        if (!instance.contains(key)) {
-          add(ChildPointer(pointer, key), nullptr, "required key '" + key + "' is missing", false);
-        }
-      }
-    }
-    if (const auto additional = schema.find("additionalProperties"); additional != schema.end()) {
-      std::vector<std::string> allowed;
-      if (properties != schema.end()) {
-        for (auto it = properties->begin(); it != properties->end(); ++it)
-          allowed.push_back(it.key());
-      }
-      for (auto member = instance.begin(); member != instance.end(); ++member) {
-        if (properties != schema.end() && properties->contains(member.key())) continue;
-        const std::string at = ChildPointer(pointer, member.key());
-        if (additional->is_boolean() && !additional->get<bool>()) {
-          std::string rule = "unknown key";
-          rule += allowed.empty() ? " (no keys are allowed here)"
-                                  : " (allowed: " + Join(allowed, ", ") + ")";
-          const std::string closest = ClosestName(member.key(), allowed);
-          if (!closest.empty()) rule += "; did you mean '" + closest + "'?";
-          add(at, &member.value(), std::move(rule), false);
-        } else {
-          Check(*additional, member.value(), at, ref_depth, found);
-        }
+    for (auto member = instance.begin(); member != instance.end(); ++member) {
+      if (properties != schema.end() && properties->contains(member.key())) continue;
+      const std::string at = ChildPointer(pointer, member.key());
+      if (additional->is_boolean() && !additional->get<bool>()) {
+        std::string rule = "unknown key";
+        rule += allowed.empty() ? " (no keys are allowed here)"
+                                : " (allowed: " + Join(allowed, ", ") + ")";
+        const std::string closest = ClosestName(member.key(), allowed);
+        if (!closest.empty()) rule += "; did you mean '" + closest + "'?";
+        AddIssue(found, at, &member.value(), std::move(rule), false);
+      } else {
+        Check(*additional, member.value(), at, ref_depth, found);
       }
     }
   }
+}
 
+// allOf, anyOf, oneOf, not and if/then/else.
+void SchemaValidator::CheckCombinators(const json& schema, const json& instance,
+                                       const std::string& pointer, int ref_depth,
+                                       std::vector<Found>& found) const {
   if (const auto all = schema.find("allOf"); all != schema.end()) {
     for (const json& branch : *all) Check(branch, instance, pointer, ref_depth, found);
   }
@@ -428,7 +462,8 @@ void SchemaValidator::Check(const json& schema, const json& instance, const std:
     std::vector<Found> inner;
     Check(*negated, instance, pointer, ref_depth, inner);
     if (inner.empty()) {
-      add(pointer, &instance, "must not match the schema " + CompactJson(*negated), false);
+      AddIssue(found, pointer, &instance, "must not match the schema " + CompactJson(*negated),
+               false);
     }
   }
   if (const auto condition = schema.find("if"); condition != schema.end()) {

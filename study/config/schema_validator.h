@@ -53,6 +53,21 @@ class SchemaValidator {
   void CheckSchema(const nlohmann::json& schema, const std::string& where);
   void Check(const nlohmann::json& schema, const nlohmann::json& instance,
              const std::string& pointer, int ref_depth, std::vector<Found>& found) const;
+  static void AddIssue(std::vector<Found>& found, std::string at, const nlohmann::json* value,
+                       std::string rule, bool discriminating);
+  static void CheckValueKeywords(const nlohmann::json& schema, const nlohmann::json& instance,
+                                 const std::string& pointer, std::vector<Found>& found);
+  static void CheckNumberBounds(const nlohmann::json& schema, const nlohmann::json& instance,
+                                const std::string& pointer, std::vector<Found>& found);
+  void CheckString(const nlohmann::json& schema, const nlohmann::json& instance,
+                   const std::string& pointer, std::vector<Found>& found) const;
+  void CheckArray(const nlohmann::json& schema, const nlohmann::json& instance,
+                  const std::string& pointer, int ref_depth, std::vector<Found>& found) const;
+  void CheckObject(const nlohmann::json& schema, const nlohmann::json& instance,
+                   const std::string& pointer, int ref_depth, std::vector<Found>& found) const;
+  void CheckCombinators(const nlohmann::json& schema, const nlohmann::json& instance,
+                        const std::string& pointer, int ref_depth,
+                        std::vector<Found>& found) const;
   void CheckBranches(const nlohmann::json& branches, bool exactly_one,
                      const nlohmann::json& instance, const std::string& pointer, int ref_depth,
                      std::vector<Found>& found) const;
