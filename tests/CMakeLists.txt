@@ -9,3 +9,12 @@ foreach(component engine study optimizers reports app fuzz)
     add_subdirectory(${component})
   endif()
 endforeach()
+
+# The layout rules of DESIGN.md (folder include cycles, the lab's and the engine's boundaries,
+# no *_test files among production code), checked on the source tree's #include lines; and the
+# checker's own test, which builds small trees that break each rule.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layout_rules
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-layout ${PROJECT_SOURCE_DIR})
+add_test(NAME layout_rules_self_test
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-layout --self-test)
