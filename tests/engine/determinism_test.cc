@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include "engine/world.h"
 #include "engine/scenes/pour_periodic.h"
@@ -64,6 +65,26 @@ TEST(Determinism, SameSceneSameThreadCountIsBitwiseIdentical) {
     ASSERT_EQ(HashState(a), HashState(b)) << "diverged by step " << a.step_count();
   }
   EXPECT_GT(a.ContactCount(), 50u);
+}
+
+// The state digest (Bodies::Digest: ids, positions, velocities, angular velocities) of the
+// falling lattice after 6000 steps on one thread, pinned as a value: two runs agreeing with each
+// other (above) cannot show that a change moved the physics, this does. Measured with the CI
+// build (Release, -ffp-contract=off, no -march=native: INTERLOCK_NATIVE off) on x86-64 with
+// GCC 12; another compiler or instruction set may round differently.
+//
+// When a change is meant to move the numbers (a new contact law term, another integration
+// order, a changed scene), this test fails: check the physics by the validation tests and
+// `interlock bench pour` first, then put the new value here and say in the commit why it moved.
+// A change that is not meant to move them (a refactor, a speed-up) must leave it as it is.
+constexpr std::uint64_t kFallingLattice6000StepDigest = 0x3c8f7118b9b07a45;
+
+TEST(Determinism, FallingLatticeDigestIsPinned) {
+  World world = FallingLattice(1);
+  ASSERT_TRUE(world.Run(6000).ok());
+  EXPECT_GT(world.ContactCount(), 50u) << "the lattice should have reached the floor";
+  EXPECT_EQ(HashState(world), kFallingLattice6000StepDigest)
+      << std::hex << "state digest 0x" << HashState(world) << " after 6000 steps";
 }
 
 TEST(Determinism, DenseBedOneThreadIsBitwiseIdentical) {
