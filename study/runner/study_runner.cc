@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <functional>
 #include <limits>
 #include <set>
 
@@ -108,12 +109,16 @@ std::vector<PlannedPoint> PlannedPoints(const StudySpec& spec) {
     add("start", StartPoint(spec));
   }
   if (spec.kind == StudyKind::kOptimize) {
-    for (const ReferenceDesignSpec& ref : spec.confirm.references) add("reference:" + ref.name, ref.point);
+    for (const ReferenceDesignSpec& ref : spec.confirm.references)
+      add("reference:" + ref.name, ref.point);
   }
   return planned;
 }
 
-void CheckBeforeRun(const StudySpec& spec) {
+namespace {
+
+// The test a study names, or a ConfigError listing those that exist.
+std::unique_ptr<VirtualTest> MakeTestOrThrow(const StudySpec& spec) {
   std::unique_ptr<VirtualTest> test = MakeVirtualTest(spec.test.name);
   if (!test) {
     std::string known;
@@ -121,6 +126,11 @@ void CheckBeforeRun(const StudySpec& spec) {
     throw ConfigError("", {{"/test/name", "\"" + spec.test.name + "\"",
                             "this virtual test is not available yet (available: " + known + ")"}});
   }
+  return test;
+}
+
+// Every design variable sets a test parameter; a ConfigError otherwise.
+void RequireVariablePathsInParameters(const StudySpec& spec) {
   std::vector<ConfigIssue> issues;
   for (std::size_t i = 0; i < spec.design.variables.size(); ++i) {
     const std::string path = VariablePath(spec.design.variables[i]);
@@ -130,136 +140,180 @@ void CheckBeforeRun(const StudySpec& spec) {
     }
   }
   if (!issues.empty()) throw ConfigError("", issues);
-  const nlohmann::json initial_parameters = ParametersAt(spec, StartPoint(spec));
-  issues = test->Check(initial_parameters, "/test/parameters");
-  const bool calibrate = spec.kind == StudyKind::kCalibrate;
-  const std::string metric = calibrate ? spec.calibrate.metric
-                             : spec.objective ? spec.objective->metric
-                                              : test->Metrics().front();
-  auto known_metric = [&](const std::string& m) {
-    for (const std::string& k : test->Metrics()) {
+}
+
+// The metric a study optimizes, calibrates or (single, sweep) reports first.
+std::string StudyMetric(const StudySpec& spec, const VirtualTest& test) {
+  if (spec.kind == StudyKind::kCalibrate) return spec.calibrate.metric;
+  return spec.objective ? spec.objective->metric : test.Metrics().front();
+}
+
+// The metric checks of CheckBeforeRun: the names the study uses against what the test reports
+// or estimates, and against what it will report with these parameters.
+class MetricChecks {
+ public:
+  MetricChecks(const StudySpec& spec, const VirtualTest& test, std::vector<ConfigIssue>& issues)
+      : spec_(spec), test_(test), issues_(issues) {}
+
+  bool Known(const std::string& m) const {
+    for (const std::string& k : test_.Metrics()) {
       if (k == m) return true;
     }
     return false;
-  };
-  const std::string metric_pointer = calibrate ? "/calibrate/metric" : "/objective/metric";
-  if (!known_metric(metric)) {
-    std::string list;
-    for (const std::string& k : test->Metrics()) list += (list.empty() ? "" : ", ") + k;
-    issues.push_back({metric_pointer, "\"" + metric + "\"",
-                      "the test '" + spec.test.name + "' reports no such metric (it reports: " +
-                          list + ")"});
   }
-  const std::vector<std::string> estimates = test->Estimates();
-  for (std::size_t c = 0; c < spec.search.constraints.size(); ++c) {
-    const std::string& m = spec.search.constraints[c].metric;
-    if (!known_metric(m) && std::find(estimates.begin(), estimates.end(), m) == estimates.end()) {
+
+  void RequireReported(const std::string& pointer, const std::string& metric) {
+    if (Known(metric)) return;
+    std::string list;
+    for (const std::string& k : test_.Metrics()) list += (list.empty() ? "" : ", ") + k;
+    issues_.push_back(
+        {pointer, "\"" + metric + "\"",
+         "the test '" + spec_.test.name + "' reports no such metric (it reports: " + list + ")"});
+  }
+
+  void RequireConstraintMetrics() {
+    const std::vector<std::string> estimates = test_.Estimates();
+    for (std::size_t c = 0; c < spec_.search.constraints.size(); ++c) {
+      const std::string& m = spec_.search.constraints[c].metric;
+      if (Known(m) || std::find(estimates.begin(), estimates.end(), m) != estimates.end()) {
+        continue;
+      }
       std::string list;
       for (const std::string& k : estimates) list += (list.empty() ? "" : ", ") + k;
-      issues.push_back({"/search/constraints/" + std::to_string(c) + "/metric", "\"" + m + "\"",
-                        "the test reports no such metric" +
-                            (list.empty() ? std::string() : " nor estimates it (estimates: " + list + ")")});
+      issues_.push_back(
+          {"/search/constraints/" + std::to_string(c) + "/metric", "\"" + m + "\"",
+           "the test reports no such metric" +
+               (list.empty() ? std::string() : " nor estimates it (estimates: " + list + ")")});
     }
   }
+
   // Metrics the test has but will not report with these parameters (a benefit over a twin
   // that is not run): refused now rather than failing every evaluation.
-  auto unavailable = [&](const std::string& pointer, const std::string& m,
-                         const nlohmann::json& parameters) {
-    if (!known_metric(m)) return;
-    if (const std::string why = test->MetricUnavailable(parameters, m); !why.empty()) {
-      issues.push_back({pointer, "\"" + m + "\"", why});
+  void RequireAvailable(const std::string& pointer, const std::string& m,
+                        const nlohmann::json& parameters) {
+    if (!Known(m)) return;
+    if (const std::string why = test_.MetricUnavailable(parameters, m); !why.empty()) {
+      issues_.push_back({pointer, "\"" + m + "\"", why});
     }
-  };
-  unavailable(metric_pointer, metric, initial_parameters);
+  }
+
+ private:
+  const StudySpec& spec_;
+  const VirtualTest& test_;
+  std::vector<ConfigIssue>& issues_;
+};
+
+// The confirmation stage's parameters and metric (optimize studies with a confirm section).
+void CheckConfirmation(const StudySpec& spec, const VirtualTest& test,
+                       const nlohmann::json& initial_parameters, const std::string& metric,
+                       const std::string& metric_pointer, MetricChecks& metrics,
+                       std::vector<ConfigIssue>& issues) {
+  nlohmann::json confirm_parameters = initial_parameters;
+  confirm_parameters.merge_patch(spec.confirm.parameters);
+  // Only what the confirmation's parameters add: an issue of the screening parameters
+  // shows up again here, and is already listed.
+  const std::size_t screening_issues = issues.size();
+  for (ConfigIssue& i : test.Check(confirm_parameters, "/confirm/parameters")) {
+    bool repeated = false;
+    for (std::size_t k = 0; k < screening_issues; ++k) {
+      repeated = repeated || (issues[k].rule == i.rule && issues[k].value == i.value);
+    }
+    if (!repeated) issues.push_back(std::move(i));
+  }
+  const std::string confirm_metric = spec.confirm.metric.empty() ? metric : spec.confirm.metric;
+  if (!metrics.Known(confirm_metric)) {
+    issues.push_back({"/confirm/metric", "\"" + confirm_metric + "\"",
+                      "the test '" + spec.test.name + "' reports no such metric"});
+  }
+  metrics.RequireAvailable(spec.confirm.metric.empty() ? metric_pointer : "/confirm/metric",
+                           confirm_metric, confirm_parameters);
+}
+
+// The issue for pre-run constraint c when no sampled design meets the constraints: the closest
+// design sampled, or that the test estimates nothing for it.
+ConfigIssue UnmetConstraintIssue(const StudySpec& spec, const PrerunConstraints& prerun,
+                                 const opt::DesignPoints& sample, std::size_t c) {
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<double> where;
+  for (const std::vector<double>& x : sample) {
+    const double v = prerun.RelativeViolation(c, x);
+    if (v < best) {
+      best = v;
+      where = x;
+    }
+  }
+  std::string at;
+  for (std::size_t i = 0; i < where.size(); ++i) {
+    at += fmt::format("{}{} = {:.4g}", i ? ", " : "", spec.design.variables[i].name, where[i]);
+  }
+  const ConstraintSpec& cs = spec.search.constraints[c];
+  return {"/search/constraints/" + std::to_string(c), PrerunConstraints::Bounds(cs),
+          where.empty() ? "the test gives no estimate of " + cs.metric + " in the design space"
+                        : fmt::format("no design within the bounds meets it (of {} designs "
+                                      "sampled, corners included): the closest is {} = {:.6g} "
+                                      "at {}; widen the bound or move the design bounds",
+                                      sample.size(), cs.metric, prerun.Value(c, where), at)};
+}
+
+// Pre-run constraints of an optimize study: some design within the bounds must meet them all,
+// and a search without an initial design must start at a design that does.
+void CheckPrerunFeasibility(const StudySpec& spec, const PrerunConstraints& prerun,
+                            std::vector<ConfigIssue>& issues) {
+  if (spec.kind != StudyKind::kOptimize || prerun.empty()) return;
+  const opt::DesignPoints sample = FeasibilitySample(spec);
+  bool any = false;
+  for (const std::vector<double>& x : sample) any = any || prerun.Why(x).empty();
+  if (!any) {
+    for (std::size_t c = 0; c < spec.search.constraints.size(); ++c) {
+      if (prerun.Covers(c)) issues.push_back(UnmetConstraintIssue(spec, prerun, sample, c));
+    }
+    if (issues.empty()) {
+      issues.push_back({"/search/constraints", "",
+                        "no sampled design meets all the constraints "
+                        "together, though each alone can be met"});
+    }
+  } else if (spec.search.initial_design.points == 0 && !UsesSurrogateSearch(spec.search)) {
+    if (const std::string why = prerun.Why(StartPoint(spec)); !why.empty()) {
+      issues.push_back({"/design/variables", "the start point",
+                        why + ": move the variables' `initial` values, or add "
+                              "/search/initial_design so that the search starts from its best"});
+    }
+  }
+}
+
+}  // namespace
+
+void CheckBeforeRun(const StudySpec& spec) {
+  const std::unique_ptr<VirtualTest> test = MakeTestOrThrow(spec);
+  RequireVariablePathsInParameters(spec);
+  const nlohmann::json initial_parameters = ParametersAt(spec, StartPoint(spec));
+  std::vector<ConfigIssue> issues = test->Check(initial_parameters, "/test/parameters");
+  const std::string metric = StudyMetric(spec, *test);
+  const std::string metric_pointer =
+      spec.kind == StudyKind::kCalibrate ? "/calibrate/metric" : "/objective/metric";
+  MetricChecks metrics(spec, *test, issues);
+  metrics.RequireReported(metric_pointer, metric);
+  metrics.RequireConstraintMetrics();
+  metrics.RequireAvailable(metric_pointer, metric, initial_parameters);
   for (std::size_t c = 0; c < spec.search.constraints.size(); ++c) {
-    unavailable("/search/constraints/" + std::to_string(c) + "/metric",
-                spec.search.constraints[c].metric, initial_parameters);
+    metrics.RequireAvailable("/search/constraints/" + std::to_string(c) + "/metric",
+                             spec.search.constraints[c].metric, initial_parameters);
   }
   if (spec.kind == StudyKind::kOptimize && spec.confirm.best + spec.confirm.references.size() > 0) {
-    nlohmann::json confirm_parameters = initial_parameters;
-    confirm_parameters.merge_patch(spec.confirm.parameters);
-    // Only what the confirmation's parameters add: an issue of the screening parameters
-    // shows up again here, and is already listed.
-    const std::size_t screening_issues = issues.size();
-    for (ConfigIssue& i : test->Check(confirm_parameters, "/confirm/parameters")) {
-      bool repeated = false;
-      for (std::size_t k = 0; k < screening_issues; ++k) {
-        repeated = repeated || (issues[k].rule == i.rule && issues[k].value == i.value);
-      }
-      if (!repeated) issues.push_back(std::move(i));
-    }
-    const std::string confirm_metric = spec.confirm.metric.empty() ? metric : spec.confirm.metric;
-    if (!known_metric(confirm_metric)) {
-      issues.push_back({"/confirm/metric", "\"" + confirm_metric + "\"",
-                        "the test '" + spec.test.name + "' reports no such metric"});
-    }
-    unavailable(spec.confirm.metric.empty() ? metric_pointer : "/confirm/metric", confirm_metric,
-                confirm_parameters);
+    CheckConfirmation(spec, *test, initial_parameters, metric, metric_pointer, metrics, issues);
   }
   if (!issues.empty()) throw ConfigError("", issues);
 
-  // Pre-run constraints: some design within the bounds must meet them all, and a search
-  // without an initial design must start at a design that does.
   const PrerunConstraints prerun(spec, *test);
   CheckSurrogateConstraints(spec, prerun, issues);
   if (!issues.empty()) throw ConfigError("", issues);
-  if (spec.kind == StudyKind::kOptimize && !prerun.empty()) {
-    const opt::DesignPoints sample = FeasibilitySample(spec);
-    bool any = false;
-    for (const std::vector<double>& x : sample) any = any || prerun.Why(x).empty();
-    if (!any) {
-      for (std::size_t c = 0; c < spec.search.constraints.size(); ++c) {
-        if (!prerun.Covers(c)) continue;
-        double best = std::numeric_limits<double>::infinity();
-        std::vector<double> where;
-        for (const std::vector<double>& x : sample) {
-          const double v = prerun.RelativeViolation(c, x);
-          if (v < best) {
-            best = v;
-            where = x;
-          }
-        }
-        std::string at;
-        for (std::size_t i = 0; i < where.size(); ++i) {
-          at += fmt::format("{}{} = {:.4g}", i ? ", " : "", spec.design.variables[i].name, where[i]);
-        }
-        const ConstraintSpec& cs = spec.search.constraints[c];
-        issues.push_back(
-            {"/search/constraints/" + std::to_string(c), PrerunConstraints::Bounds(cs),
-             where.empty() ? "the test gives no estimate of " + cs.metric + " in the design space"
-                           : fmt::format("no design within the bounds meets it (of {} designs "
-                                         "sampled, corners included): the closest is {} = {:.6g} "
-                                         "at {}; widen the bound or move the design bounds",
-                                         sample.size(), cs.metric, prerun.Value(c, where), at)});
-      }
-      if (issues.empty()) {
-        issues.push_back({"/search/constraints", "", "no sampled design meets all the constraints "
-                                                     "together, though each alone can be met"});
-      }
-    } else if (spec.search.initial_design.points == 0 &&
-               !UsesSurrogateSearch(spec.search)) {
-      if (const std::string why = prerun.Why(StartPoint(spec)); !why.empty()) {
-        issues.push_back({"/design/variables", "the start point",
-                          why + ": move the variables' `initial` values, or add "
-                                "/search/initial_design so that the search starts from its best"});
-      }
-    }
-  }
+  CheckPrerunFeasibility(spec, prerun, issues);
   if (!issues.empty()) throw ConfigError("", issues);
 }
 
-StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
-                      const RunnerOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  const StudySpec spec = WithRunDefaults(given, options);
-  CheckBeforeRun(spec);
-  std::unique_ptr<VirtualTest> test = MakeVirtualTest(spec.test.name);
-  const bool calibrate = spec.kind == StudyKind::kCalibrate;
-  const std::string metric = calibrate ? spec.calibrate.metric
-                             : spec.objective ? spec.objective->metric
-                                              : test->Metrics().front();
+namespace {
 
-  // --- the store ---
+Provenance MakeProvenance(const StudySpec& spec, const RunnerOptions& options) {
   Provenance provenance;
   provenance.program_version = kVersion;
   provenance.git_revision = kGitRevision;
@@ -277,38 +331,26 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
   for (int r = 0; r < spec.replicates.count; ++r) {
     provenance.seeds.push_back(spec.replicates.base_seed + static_cast<std::uint64_t>(r));
   }
-  std::unique_ptr<ResultStore> store =
-      ResultStore::Open(options.out_dir, config_text, spec.name, provenance, options.mode);
-  // A repair made at open (a short journal rebuilt from results.h5) is said, never silent.
-  if (!store->open_note().empty()) std::fprintf(stderr, "%s\n", store->open_note().c_str());
+  return provenance;
+}
 
-  const bool maximize = !calibrate && spec.objective &&
-                        spec.objective->sense == ObjectiveSense::kMaximize;
-  std::int64_t planned = 1;
-  opt::DesignSpace space = ToDesignSpace(spec);
-  opt::DesignPoints sweep_points;
-  if (spec.kind == StudyKind::kSweep) {
-    sweep_points = SweepPoints(spec);
-    planned = static_cast<std::int64_t>(sweep_points.size());
-  } else if (spec.kind == StudyKind::kOptimize || calibrate) {
-    planned = spec.search.initial_design.points + spec.search.maxeval;
-    if (spec.kind == StudyKind::kOptimize) {
-      planned += spec.confirm.best + static_cast<std::int64_t>(spec.confirm.references.size());
-    }
+// The evaluations the progress line counts towards: the sweep's points, or the search's
+// budget plus the confirmation stage; 1 for a single run.
+std::int64_t PlannedEvaluations(const StudySpec& spec, const opt::DesignPoints& sweep_points) {
+  if (spec.kind == StudyKind::kSweep) return static_cast<std::int64_t>(sweep_points.size());
+  if (spec.kind != StudyKind::kOptimize && spec.kind != StudyKind::kCalibrate) return 1;
+  std::int64_t planned = spec.search.initial_design.points + spec.search.maxeval;
+  if (spec.kind == StudyKind::kOptimize) {
+    planned += spec.confirm.best + static_cast<std::int64_t>(spec.confirm.references.size());
   }
-  Progress progress(spec.name, planned, options.quiet, options.progress,
-                    options.progress_interval_s);
-  LocalTaskRunner local_runner(options.jobs);
-  TaskRunner& runner = options.task_runner ? *options.task_runner : local_runner;
-  Evaluator evaluator(spec, runner, *store, metric, maximize, progress);
+  return planned;
+}
 
-  // Constraints: c(x) = metric - upper <= 0 and lower - metric <= 0, from the same evaluation;
-  // those on the test's estimates from the estimate alone, and a point that breaks one of
-  // these is not run (recorded as skipped).
-  const PrerunConstraints prerun(spec, *test);
-  if (!prerun.empty()) {
-    evaluator.set_prerun([&prerun](const std::vector<double>& x) { return prerun.Why(x); });
-  }
+// Constraints: c(x) = metric - upper <= 0 and lower - metric <= 0, from the same evaluation;
+// those on the test's estimates from the estimate alone.
+std::vector<opt::Constraint> SearchConstraints(const StudySpec& spec,
+                                               const PrerunConstraints& prerun,
+                                               Evaluator& evaluator) {
   std::vector<opt::Constraint> constraints;
   for (std::size_t k = 0; k < spec.search.constraints.size(); ++k) {
     const ConstraintSpec& c = spec.search.constraints[k];
@@ -332,9 +374,14 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
       });
     }
   }
-  // Whether an evaluation meets every constraint: the best must, and so must the designs the
-  // confirmation stage picks.
-  const auto feasible = [&spec, &prerun](const EvaluationRecord& r) {
+  return constraints;
+}
+
+// Whether an evaluation meets every constraint: the best must, and so must the designs the
+// confirmation stage picks.
+std::function<bool(const EvaluationRecord&)> FeasibleRule(const StudySpec& spec,
+                                                          const PrerunConstraints& prerun) {
+  return [&spec, &prerun](const EvaluationRecord& r) {
     for (std::size_t k = 0; k < spec.search.constraints.size(); ++k) {
       const ConstraintSpec& c = spec.search.constraints[k];
       if (prerun.Covers(k)) {
@@ -348,6 +395,179 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
     }
     return true;
   };
+}
+
+// An optimize or calibrate study's NLopt search (after its initial design, when it has one);
+// sets outcome.termination and, for a calibration, outcome.target_met.
+void RunNloptSearch(const StudySpec& spec, const std::string& metric, Evaluator& evaluator,
+                    const PrerunConstraints& prerun,
+                    const std::vector<opt::Constraint>& constraints, StudyOutcome& outcome) {
+  const bool calibrate = spec.kind == StudyKind::kCalibrate;
+  const double target = spec.calibrate.target;
+  std::vector<double> x0 = StartPoint(spec);
+  if (spec.search.initial_design.points > 0) {
+    evaluator.EvaluateBatch(InitialDesign(spec, prerun), "design");
+    if (evaluator.best()) x0 = evaluator.best()->point;
+  }
+  const opt::NloptSearch search(ToSearchOptions(spec.search));
+  const double tolerance = spec.calibrate.tolerance_rel;
+  opt::Objective objective = [&](const std::vector<double>& x) {
+    const EvaluationRecord& r = evaluator.Evaluate(x, "search");
+    if (r.status == EvaluationStatus::kSkipped) {
+      double violation = 0.0;
+      prerun.Why(x, &violation);
+      return evaluator.SkippedValue(violation);
+    }
+    if (!calibrate) return evaluator.MinimizedValue(r);
+    if (r.status != EvaluationStatus::kOk) return kFailedPenalty;
+    const double rel = std::abs(Evaluator::MetricMean(r, metric) - target) / std::abs(target);
+    if (rel <= tolerance) throw opt::StopSearch("calibration target met");
+    return rel * rel;
+  };
+  const opt::SearchSummary summary =
+      search.Minimize(objective, ToDesignSpace(spec), x0, constraints);
+  outcome.termination = summary.message;
+  const EvaluationRecord* best = evaluator.best();
+  if (calibrate && best && best->status == EvaluationStatus::kOk &&
+      std::abs(Evaluator::MetricMean(*best, metric) - target) <= tolerance * std::abs(target)) {
+    // The search was stopped from inside the objective: its own summary predates the
+    // evaluation that met the target.
+    outcome.termination = fmt::format("{}: calibration target met at evaluation {}",
+                                      spec.search.algorithm, best->index);
+    outcome.target_met = true;
+  } else if (calibrate) {
+    const double achieved = best ? Evaluator::MetricMean(*best, metric) : NAN;
+    outcome.termination = fmt::format(
+        "calibration target NOT met: {} = {:.6g} is the closest to {:.6g} (relative error "
+        "{:.3g} > tolerance {:.3g}) after {} evaluations; if the best point sits at a "
+        "bound of a design variable, the target lies beyond what the bounds can reach "
+        "(search: {})",
+        metric, achieved, target, std::abs(achieved - target) / std::abs(target), tolerance,
+        evaluator.used(), summary.message);
+  }
+}
+
+// What the evaluators of a study did, summed over the screening and confirmation stages.
+struct EvaluationTally {
+  std::int64_t used = 0;
+  std::int64_t computed = 0;
+  std::int64_t reused = 0;
+  std::int64_t replicates_reused = 0;
+  double test_seconds = 0.0;
+
+  void Add(const Evaluator& e) {
+    used += e.used();
+    computed += e.computed();
+    reused += e.reused();
+    replicates_reused += e.replicates_reused();
+    test_seconds += e.test_seconds();
+  }
+};
+
+// The best distinct screened designs that ran, met every constraint and succeeded, best first.
+std::vector<std::vector<double>> ConfirmationCandidates(
+    const StudySpec& spec, const ResultStore& store, const Evaluator& screening,
+    const std::function<bool(const EvaluationRecord&)>& feasible) {
+  std::vector<const EvaluationRecord*> ranked;
+  std::set<std::vector<double>> seen_points;
+  for (const EvaluationRecord& r : store.evaluations()) {
+    if (IsConfirmationPhase(r.phase) || r.status != EvaluationStatus::kOk) continue;
+    if (feasible(r) && seen_points.insert(r.point).second) ranked.push_back(&r);
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [&](const EvaluationRecord* a, const EvaluationRecord* b) {
+                     return screening.MinimizedValue(*a) < screening.MinimizedValue(*b);
+                   });
+  std::vector<std::vector<double>> points;
+  for (std::size_t k = 0; k < ranked.size() && k < static_cast<std::size_t>(spec.confirm.best);
+       ++k) {
+    points.push_back(ranked[k]->point);
+  }
+  return points;
+}
+
+// The confirmation stage (multi-fidelity): the best screened designs, and the reference
+// designs, again at the confirmation's parameters and replicates. The best confirmed design
+// becomes the study's best.
+void RunConfirmation(const StudySpec& spec, const std::string& metric, bool maximize,
+                     TaskRunner& runner, ResultStore& store, Progress& progress,
+                     const Evaluator& screening,
+                     const std::function<bool(const EvaluationRecord&)>& feasible,
+                     EvaluationTally& tally, StudyOutcome& outcome, std::string& best_text) {
+  StudySpec confirm_spec = spec;
+  confirm_spec.document["test"]["parameters"].merge_patch(spec.confirm.parameters);
+  confirm_spec.test.parameters = confirm_spec.document["test"]["parameters"];
+  if (spec.confirm.replicates > 0) confirm_spec.replicates.count = spec.confirm.replicates;
+  const std::string confirm_metric = spec.confirm.metric.empty() ? metric : spec.confirm.metric;
+  Evaluator confirmer(confirm_spec, runner, store, confirm_metric, maximize, progress);
+  confirmer.set_progress_offset(tally.used);
+  std::vector<std::vector<double>> points =
+      ConfirmationCandidates(spec, store, screening, feasible);
+  // References are not candidates: they run in the same batch (so that ranks and jobs share
+  // the work) but only the confirmed designs compete for the best. A reference at a confirmed
+  // design's point shares its record; the report finds references by their point.
+  std::vector<std::string> phases(points.size(), "confirm");
+  const std::size_t candidates = points.size();
+  for (const ReferenceDesignSpec& ref : spec.confirm.references) {
+    points.push_back(ref.point);
+    phases.push_back("reference");
+  }
+  confirmer.set_marks_store_best(false);
+  std::vector<std::int64_t> indices;
+  if (!points.empty()) indices = confirmer.EvaluateBatch(points, phases);
+  const EvaluationRecord* best = nullptr;
+  for (std::size_t k = 0; k < candidates && k < indices.size(); ++k) {
+    const EvaluationRecord& r = store.evaluations().at(static_cast<std::size_t>(indices[k]));
+    if (r.status != EvaluationStatus::kOk) continue;
+    if (!best || confirmer.MinimizedValue(r) < confirmer.MinimizedValue(*best)) best = &r;
+  }
+  tally.Add(confirmer);
+  if (best) {
+    outcome.best_index = best->index;
+    outcome.best_value = best->objective;
+    outcome.best_point = best->point;
+    best_text = fmt::format("{:.6g} (evaluation {}, confirmed)", best->objective, best->index);
+    store.SetBest(best->index);
+  }
+  outcome.termination += fmt::format(
+      "; confirmed {} design(s) and {} reference(s) at the "
+      "confirmation fidelity",
+      candidates, spec.confirm.references.size());
+}
+
+}  // namespace
+
+StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
+                      const RunnerOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const StudySpec spec = WithRunDefaults(given, options);
+  CheckBeforeRun(spec);
+  std::unique_ptr<VirtualTest> test = MakeVirtualTest(spec.test.name);
+  const bool calibrate = spec.kind == StudyKind::kCalibrate;
+  const std::string metric = StudyMetric(spec, *test);
+
+  std::unique_ptr<ResultStore> store = ResultStore::Open(
+      options.out_dir, config_text, spec.name, MakeProvenance(spec, options), options.mode);
+  // A repair made at open (a short journal rebuilt from results.h5) is said, never silent.
+  if (!store->open_note().empty()) std::fprintf(stderr, "%s\n", store->open_note().c_str());
+
+  const bool maximize =
+      !calibrate && spec.objective && spec.objective->sense == ObjectiveSense::kMaximize;
+  opt::DesignPoints sweep_points;
+  if (spec.kind == StudyKind::kSweep) sweep_points = SweepPoints(spec);
+  Progress progress(spec.name, PlannedEvaluations(spec, sweep_points), options.quiet,
+                    options.progress, options.progress_interval_s);
+  LocalTaskRunner local_runner(options.jobs);
+  TaskRunner& runner = options.task_runner ? *options.task_runner : local_runner;
+  Evaluator evaluator(spec, runner, *store, metric, maximize, progress);
+
+  // A point that breaks a constraint on the test's estimates is not run (recorded as skipped).
+  const PrerunConstraints prerun(spec, *test);
+  if (!prerun.empty()) {
+    evaluator.set_prerun([&prerun](const std::vector<double>& x) { return prerun.Why(x); });
+  }
+  const std::vector<opt::Constraint> constraints = SearchConstraints(spec, prerun, evaluator);
+  const std::function<bool(const EvaluationRecord&)> feasible = FeasibleRule(spec, prerun);
   evaluator.set_feasible(feasible);
 
   StudyOutcome outcome;
@@ -361,11 +581,10 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
       evaluator.EvaluateBatch(sweep_points, "sweep");
       break;
     case StudyKind::kOptimize:
-    case StudyKind::kCalibrate: {
-      const double target = spec.calibrate.target;
+    case StudyKind::kCalibrate:
       if (calibrate) {
         // Relative distance to the target; the search stops once within tolerance.
-        evaluator.set_score([target, metric](const EvaluationRecord& r) {
+        evaluator.set_score([target = spec.calibrate.target, metric](const EvaluationRecord& r) {
           return std::abs(Evaluator::MetricMean(r, metric) - target) / std::abs(target);
         });
       }
@@ -373,59 +592,18 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
         const SurrogateStageResult stage = RunSurrogateStage(spec, evaluator, prerun, *store);
         outcome.termination = stage.termination;
         surrogate_best = stage.best_index;
-        break;
-      }
-      std::vector<double> x0 = StartPoint(spec);
-      if (spec.search.initial_design.points > 0) {
-        evaluator.EvaluateBatch(InitialDesign(spec, prerun), "design");
-        if (evaluator.best()) x0 = evaluator.best()->point;
-      }
-      const opt::NloptSearch search(ToSearchOptions(spec.search));
-      const double tolerance = spec.calibrate.tolerance_rel;
-      opt::Objective objective = [&](const std::vector<double>& x) {
-        const EvaluationRecord& r = evaluator.Evaluate(x, "search");
-        if (r.status == EvaluationStatus::kSkipped) {
-          double violation = 0.0;
-          prerun.Why(x, &violation);
-          return evaluator.SkippedValue(violation);
-        }
-        if (!calibrate) return evaluator.MinimizedValue(r);
-        if (r.status != EvaluationStatus::kOk) return kFailedPenalty;
-        const double rel = std::abs(Evaluator::MetricMean(r, metric) - target) / std::abs(target);
-        if (rel <= tolerance) throw opt::StopSearch("calibration target met");
-        return rel * rel;
-      };
-      const opt::SearchSummary summary = search.Minimize(objective, space, x0, constraints);
-      outcome.termination = summary.message;
-      const EvaluationRecord* best = evaluator.best();
-      if (calibrate && best && best->status == EvaluationStatus::kOk &&
-          std::abs(Evaluator::MetricMean(*best, metric) - target) <= tolerance * std::abs(target)) {
-        // The search was stopped from inside the objective: its own summary predates the
-        // evaluation that met the target.
-        outcome.termination = fmt::format("{}: calibration target met at evaluation {}",
-                                          spec.search.algorithm, best->index);
-        outcome.target_met = true;
-      } else if (calibrate) {
-        const double achieved = best ? Evaluator::MetricMean(*best, metric) : NAN;
-        outcome.termination = fmt::format(
-            "calibration target NOT met: {} = {:.6g} is the closest to {:.6g} (relative error "
-            "{:.3g} > tolerance {:.3g}) after {} evaluations; if the best point sits at a "
-            "bound of a design variable, the target lies beyond what the bounds can reach "
-            "(search: {})",
-            metric, achieved, target, std::abs(achieved - target) / std::abs(target), tolerance,
-            evaluator.used(), summary.message);
+      } else {
+        RunNloptSearch(spec, metric, evaluator, prerun, constraints, outcome);
       }
       break;
-    }
   }
   if (const EvaluationRecord* best = evaluator.best()) {
     outcome.best_index = best->index;
     outcome.best_value = calibrate ? Evaluator::MetricMean(*best, metric) : best->objective;
     outcome.best_point = best->point;
   }
-  std::int64_t used = evaluator.used(), computed = evaluator.computed(), reused = evaluator.reused();
-  std::int64_t replicates_reused = evaluator.replicates_reused();
-  double test_seconds = evaluator.test_seconds();
+  EvaluationTally tally;
+  tally.Add(evaluator);
   std::string best_text = evaluator.BestText();
   if (surrogate_best >= 0) {
     // gp_ei's best is the design its model rates best, not the luckiest draw.
@@ -437,76 +615,21 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
     best_text = fmt::format("{:.6g} (evaluation {}, by the surrogate)", best.objective, best.index);
     store->SetBest(best.index);
   }
-
-  // --- the confirmation stage (multi-fidelity): the best screened designs, and the reference
-  // designs, again at the confirmation's parameters and replicates ---
-  const bool confirming = spec.kind == StudyKind::kOptimize &&
-                          (spec.confirm.best > 0 || !spec.confirm.references.empty());
-  if (confirming) {
-    StudySpec confirm_spec = spec;
-    confirm_spec.document["test"]["parameters"].merge_patch(spec.confirm.parameters);
-    confirm_spec.test.parameters = confirm_spec.document["test"]["parameters"];
-    if (spec.confirm.replicates > 0) confirm_spec.replicates.count = spec.confirm.replicates;
-    const std::string confirm_metric = spec.confirm.metric.empty() ? metric : spec.confirm.metric;
-    Evaluator confirmer(confirm_spec, runner, *store, confirm_metric, maximize, progress);
-    confirmer.set_progress_offset(used);
-    // The best distinct screened designs that ran, met every constraint and succeeded.
-    std::vector<const EvaluationRecord*> ranked;
-    std::set<std::vector<double>> seen_points;
-    for (const EvaluationRecord& r : store->evaluations()) {
-      if (IsConfirmationPhase(r.phase) || r.status != EvaluationStatus::kOk) continue;
-      if (feasible(r) && seen_points.insert(r.point).second) ranked.push_back(&r);
-    }
-    std::stable_sort(ranked.begin(), ranked.end(), [&](const EvaluationRecord* a, const EvaluationRecord* b) {
-      return evaluator.MinimizedValue(*a) < evaluator.MinimizedValue(*b);
-    });
-    std::vector<std::vector<double>> points;
-    for (std::size_t k = 0; k < ranked.size() && k < static_cast<std::size_t>(spec.confirm.best); ++k) {
-      points.push_back(ranked[k]->point);
-    }
-    // References are not candidates: they run in the same batch (so that ranks and jobs share
-    // the work) but only the confirmed designs compete for the best. A reference at a confirmed
-    // design's point shares its record; the report finds references by their point.
-    std::vector<std::string> phases(points.size(), "confirm");
-    const std::size_t candidates = points.size();
-    for (const ReferenceDesignSpec& ref : spec.confirm.references) {
-      points.push_back(ref.point);
-      phases.push_back("reference");
-    }
-    confirmer.set_marks_store_best(false);
-    std::vector<std::int64_t> indices;
-    if (!points.empty()) indices = confirmer.EvaluateBatch(points, phases);
-    const EvaluationRecord* best = nullptr;
-    for (std::size_t k = 0; k < candidates && k < indices.size(); ++k) {
-      const EvaluationRecord& r = store->evaluations().at(static_cast<std::size_t>(indices[k]));
-      if (r.status != EvaluationStatus::kOk) continue;
-      if (!best || confirmer.MinimizedValue(r) < confirmer.MinimizedValue(*best)) best = &r;
-    }
-    used += confirmer.used();
-    computed += confirmer.computed();
-    reused += confirmer.reused();
-    replicates_reused += confirmer.replicates_reused();
-    test_seconds += confirmer.test_seconds();
-    if (best) {
-      outcome.best_index = best->index;
-      outcome.best_value = best->objective;
-      outcome.best_point = best->point;
-      best_text = fmt::format("{:.6g} (evaluation {}, confirmed)", best->objective, best->index);
-      store->SetBest(best->index);
-    }
-    outcome.termination += fmt::format("; confirmed {} design(s) and {} reference(s) at the "
-                                       "confirmation fidelity",
-                                       candidates, spec.confirm.references.size());
+  if (spec.kind == StudyKind::kOptimize &&
+      (spec.confirm.best > 0 || !spec.confirm.references.empty())) {
+    RunConfirmation(spec, metric, maximize, runner, *store, progress, evaluator, feasible, tally,
+                    outcome, best_text);
   }
   store->Finish(NowIso8601());
-  progress.Finish(used, best_text);
-  outcome.evaluations = used;
-  outcome.computed = computed;
-  outcome.reused = reused;
-  outcome.replicates_reused = replicates_reused;
+  progress.Finish(tally.used, best_text);
+  outcome.evaluations = tally.used;
+  outcome.computed = tally.computed;
+  outcome.reused = tally.reused;
+  outcome.replicates_reused = tally.replicates_reused;
   outcome.store_path = store->path();
-  outcome.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  outcome.framework_seconds = outcome.wall_seconds - test_seconds;
+  outcome.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  outcome.framework_seconds = outcome.wall_seconds - tally.test_seconds;
   return outcome;
 }
 
