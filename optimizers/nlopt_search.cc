@@ -243,9 +243,10 @@ std::string AlgorithmLabel(const SearchOptions& options) {
              : fmt::format("{} + {}", options.algorithm, options.local_algorithm);
 }
 
-SearchSummary RunSearch(const SearchOptions& options, const Objective& objective,
-                        const DesignSpace& space, const std::vector<double>& initial_point,
-                        const std::vector<Constraint>& constraints, double sign) {
+// The arguments a search cannot start without: an objective, non-empty constraints, valid
+// options for them, and a valid, non-empty, continuous space. Throws std::invalid_argument.
+void CheckProblem(const SearchOptions& options, const Objective& objective,
+                  const DesignSpace& space, const std::vector<Constraint>& constraints) {
   if (!objective) throw std::invalid_argument("NloptSearch: the objective is empty");
   for (std::size_t i = 0; i < constraints.size(); ++i) {
     if (!constraints[i]) {
@@ -265,6 +266,46 @@ SearchSummary RunSearch(const SearchOptions& options, const Objective& objective
           v.name, VariableKindName(v.kind)));
     }
   }
+}
+
+// The summary of a finished search: its best point and value (sign undone) and the log line.
+SearchSummary Summarize(const SearchOptions& options, const SearchState& state,
+                        Termination termination, const std::string& nlopt_message,
+                        double elapsed_s, double sign) {
+  SearchSummary summary;
+  summary.termination = termination;
+  summary.evaluations = state.evaluations;
+  summary.elapsed_s = elapsed_s;
+  summary.algorithm = AlgorithmLabel(options);
+  if (state.have_best) {
+    summary.best_point = state.best_point;
+    summary.best_value = sign * state.best_value;
+    summary.max_constraint = state.best_max_constraint;
+    summary.feasible = state.best_feasible;
+  }
+  summary.success = state.have_best && summary.feasible && std::isfinite(state.best_value) &&
+                    termination != Termination::kFailure;
+  std::string text = fmt::format("{}: {} after {} evaluations", summary.algorithm,
+                                 TerminationName(termination), summary.evaluations);
+  if (!nlopt_message.empty()) text += fmt::format(" ({})", nlopt_message);
+  if (state.have_best) {
+    text +=
+        fmt::format("; best value {} at {}", summary.best_value, FormatPoint(summary.best_point));
+    if (!summary.feasible) {
+      text +=
+          fmt::format("; no feasible point seen (largest constraint {})", summary.max_constraint);
+    }
+  } else {
+    text += "; no point evaluated";
+  }
+  summary.message = std::move(text);
+  return summary;
+}
+
+SearchSummary RunSearch(const SearchOptions& options, const Objective& objective,
+                        const DesignSpace& space, const std::vector<double>& initial_point,
+                        const std::vector<Constraint>& constraints, double sign) {
+  CheckProblem(options, objective, space, constraints);
   std::vector<double> x = initial_point.empty() ? space.InitialPoint() : initial_point;
   space.CheckPoint(x, "NloptSearch: initial point");
 
@@ -344,34 +385,7 @@ SearchSummary RunSearch(const SearchOptions& options, const Objective& objective
     nlopt_message = state.stop_reason;
   }
 
-  SearchSummary summary;
-  summary.termination = termination;
-  summary.evaluations = state.evaluations;
-  summary.elapsed_s = elapsed_s;
-  summary.algorithm = AlgorithmLabel(options);
-  if (state.have_best) {
-    summary.best_point = state.best_point;
-    summary.best_value = sign * state.best_value;
-    summary.max_constraint = state.best_max_constraint;
-    summary.feasible = state.best_feasible;
-  }
-  summary.success = state.have_best && summary.feasible && std::isfinite(state.best_value) &&
-                    termination != Termination::kFailure;
-  std::string text = fmt::format("{}: {} after {} evaluations", summary.algorithm,
-                                 TerminationName(termination), summary.evaluations);
-  if (!nlopt_message.empty()) text += fmt::format(" ({})", nlopt_message);
-  if (state.have_best) {
-    text +=
-        fmt::format("; best value {} at {}", summary.best_value, FormatPoint(summary.best_point));
-    if (!summary.feasible) {
-      text +=
-          fmt::format("; no feasible point seen (largest constraint {})", summary.max_constraint);
-    }
-  } else {
-    text += "; no point evaluated";
-  }
-  summary.message = std::move(text);
-  return summary;
+  return Summarize(options, state, termination, nlopt_message, elapsed_s, sign);
 }
 
 }  // namespace

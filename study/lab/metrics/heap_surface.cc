@@ -77,47 +77,64 @@ Line FitLineRobust(std::vector<double>& r, std::vector<double>& h, std::size_t m
 
 double AngleDeg(double slope) { return std::atan(-slope) * 180.0 / std::numbers::pi; }
 
-}  // namespace
+// The centre radius of bin b.
+double BinRadius(std::size_t b, double bin_width) {
+  return (static_cast<double>(b) + 0.5) * bin_width;
+}
 
-HeapFit FitHeapSurface(const std::vector<SurfaceSphere>& spheres, const HeapFitOptions& o) {
+void CheckInputs(const std::vector<SurfaceSphere>& spheres, const HeapFitOptions& o) {
   if (spheres.empty()) throw std::invalid_argument("FitHeapSurface: no spheres");
   if (o.sectors < 1) throw std::invalid_argument("FitHeapSurface: sectors must be >= 1");
   if (!(o.bin_width > 0.0)) throw std::invalid_argument("FitHeapSurface: bin_width must be > 0");
   if (!(o.fit_lower >= 0.0 && o.fit_lower < o.fit_upper && o.fit_upper <= 1.0)) {
     throw std::invalid_argument("FitHeapSurface: need 0 <= fit_lower < fit_upper <= 1");
   }
-  HeapFit fit;
+}
+
+// fit.highest_top, and the axis: the volume centroid (x, y) of the spheres whose tops are in
+// the upper half.
+void FindAxis(const std::vector<SurfaceSphere>& spheres, const HeapFitOptions& o, HeapFit& fit) {
   for (const SurfaceSphere& s : spheres) {
     fit.highest_top = std::max(fit.highest_top, s.centre.z + s.radius - o.floor_height);
   }
-  // The axis: volume centroid (x, y) of the spheres whose tops are in the upper half.
-  {
-    double w = 0.0, x = 0.0, y = 0.0;
-    for (const SurfaceSphere& s : spheres) {
-      if (s.centre.z + s.radius - o.floor_height < 0.5 * fit.highest_top) continue;
-      const double v = s.radius * s.radius * s.radius;
-      w += v;
-      x += v * s.centre.x;
-      y += v * s.centre.y;
-    }
-    fit.centre_x = x / w;
-    fit.centre_y = y / w;
+  double w = 0.0, x = 0.0, y = 0.0;
+  for (const SurfaceSphere& s : spheres) {
+    if (s.centre.z + s.radius - o.floor_height < 0.5 * fit.highest_top) continue;
+    const double v = s.radius * s.radius * s.radius;
+    w += v;
+    x += v * s.centre.x;
+    y += v * s.centre.y;
   }
+  fit.centre_x = x / w;
+  fit.centre_y = y / w;
+}
 
-  // The surface height over each bin's centre radius, per sector: the highest point there of
-  // any sphere whose centre lies in the sector, each sphere seen along the radial line through
-  // its centre (height z + sqrt(R² − (r_bin − r)²) for |r_bin − r| <= R).
+// The surface height over each radial bin of each sector: top[sector * bins + bin], -inf where
+// no sphere reaches.
+struct SectorTops {
+  std::size_t sectors = 0;
+  std::size_t bins = 0;
+  std::vector<double> top;
+};
+
+constexpr double kNone = -std::numeric_limits<double>::infinity();
+
+// The surface height over each bin's centre radius, per sector: the highest point there of
+// any sphere whose centre lies in the sector, each sphere seen along the radial line through
+// its centre (height z + sqrt(R² − (r_bin − r)²) for |r_bin − r| <= R).
+SectorTops SurfaceTops(const std::vector<SurfaceSphere>& spheres, const HeapFitOptions& o,
+                       const HeapFit& fit) {
   double r_max = 0.0;
   for (const SurfaceSphere& s : spheres) {
     r_max = std::max(r_max,
                      std::hypot(s.centre.x - fit.centre_x, s.centre.y - fit.centre_y) + s.radius);
   }
-  const auto bins = static_cast<std::size_t>(std::floor(r_max / o.bin_width)) + 1;
-  const auto sectors = static_cast<std::size_t>(o.sectors);
-  const double none = -std::numeric_limits<double>::infinity();
-  std::vector<double> top(sectors * bins, none);
+  SectorTops grid;
+  grid.bins = static_cast<std::size_t>(std::floor(r_max / o.bin_width)) + 1;
+  grid.sectors = static_cast<std::size_t>(o.sectors);
+  const std::size_t bins = grid.bins, sectors = grid.sectors;
+  grid.top.assign(sectors * bins, kNone);
   const double two_pi = 2.0 * std::numbers::pi;
-  auto bin_radius = [&](std::size_t b) { return (static_cast<double>(b) + 0.5) * o.bin_width; };
   for (const SurfaceSphere& s : spheres) {
     const double dx = s.centre.x - fit.centre_x, dy = s.centre.y - fit.centre_y;
     const double r = std::hypot(dx, dy);
@@ -129,16 +146,22 @@ HeapFit FitHeapSurface(const std::vector<SurfaceSphere>& spheres, const HeapFitO
     const auto last =
         std::min(bins - 1, static_cast<std::size_t>(std::floor((r + s.radius) / o.bin_width)));
     for (auto b = static_cast<std::size_t>(first); b <= last; ++b) {
-      const double d = bin_radius(b) - r;
+      const double d = BinRadius(b, o.bin_width) - r;
       if (std::abs(d) > s.radius) continue;
       const double h = s.centre.z - o.floor_height + std::sqrt(s.radius * s.radius - d * d);
-      double& t = top[sector * bins + b];
+      double& t = grid.top[sector * bins + b];
       t = std::max(t, h);
     }
   }
+  return grid;
+}
 
-  // Each sector's surface: from its first occupied bin outward up to the first two empty bins
-  // in a row; bins beyond are dropped.
+// Each sector's surface: from its first occupied bin outward up to the first two empty bins
+// in a row; bins beyond are dropped (set to -inf in grid). Fills the mean profile, the height
+// and peak radius of `fit`, and returns the peak's bin.
+std::size_t TrimAndProfile(SectorTops& grid, const HeapFitOptions& o, HeapFit& fit) {
+  const std::size_t bins = grid.bins, sectors = grid.sectors;
+  std::vector<double>& top = grid.top;
   std::vector<double> profile_sum(bins, 0.0);
   std::vector<int> profile_count(bins, 0);
   std::size_t farthest = 0;
@@ -150,7 +173,7 @@ HeapFit FitHeapSurface(const std::vector<SurfaceSphere>& spheres, const HeapFitO
       if (!std::isfinite(top[k])) {
         if (started && ++empty_run >= 2) {
           std::fill(top.begin() + static_cast<std::ptrdiff_t>(k),
-                    top.begin() + static_cast<std::ptrdiff_t>((s + 1) * bins), none);
+                    top.begin() + static_cast<std::ptrdiff_t>((s + 1) * bins), kNone);
           break;
         }
         continue;
@@ -165,16 +188,23 @@ HeapFit FitHeapSurface(const std::vector<SurfaceSphere>& spheres, const HeapFitO
   std::size_t peak_bin = 0;
   for (std::size_t b = 0; b <= farthest && b < bins; ++b) {
     if (profile_count[b] == 0) continue;
-    fit.profile_radius.push_back(bin_radius(b));
+    fit.profile_radius.push_back(BinRadius(b, o.bin_width));
     fit.profile_height.push_back(profile_sum[b] / profile_count[b]);
     if (fit.profile_height.back() > fit.height) {
       fit.height = fit.profile_height.back();
       peak_bin = b;
     }
   }
-  fit.peak_radius = bin_radius(peak_bin);
+  fit.peak_radius = BinRadius(peak_bin, o.bin_width);
+  return peak_bin;
+}
 
-  // The flank of each sector, and its line.
+// The flank of each sector beyond the peak, between fit_lower and fit_upper of the height, and
+// its line: the sectors' angles, their mean and spread, and the pooled line of all flanks.
+void FitFlanks(const SectorTops& grid, std::size_t peak_bin, const HeapFitOptions& o,
+               HeapFit& fit) {
+  const std::size_t bins = grid.bins, sectors = grid.sectors;
+  const std::vector<double>& top = grid.top;
   const double lower = std::max(o.fit_lower * fit.height, o.min_height);
   const double upper = o.fit_upper * fit.height;
   std::vector<double> all_r, all_h;
@@ -184,7 +214,7 @@ HeapFit FitHeapSurface(const std::vector<SurfaceSphere>& spheres, const HeapFitO
     for (std::size_t b = peak_bin; b < bins; ++b) {
       const std::size_t k = s * bins + b;
       if (std::isfinite(top[k]) && top[k] >= lower && top[k] <= upper) {
-        r.push_back(bin_radius(b));
+        r.push_back(BinRadius(b, o.bin_width));
         h.push_back(top[k]);
       }
     }
@@ -220,6 +250,17 @@ HeapFit FitHeapSurface(const std::vector<SurfaceSphere>& spheres, const HeapFitO
   fit.pooled_angle_deg = std::isfinite(pooled.slope) ? AngleDeg(pooled.slope) : kNaN;
   fit.base_radius =
       (std::isfinite(pooled.slope) && pooled.slope < 0.0) ? -pooled.intercept / pooled.slope : kNaN;
+}
+
+}  // namespace
+
+HeapFit FitHeapSurface(const std::vector<SurfaceSphere>& spheres, const HeapFitOptions& o) {
+  CheckInputs(spheres, o);
+  HeapFit fit;
+  FindAxis(spheres, o, fit);
+  SectorTops grid = SurfaceTops(spheres, o, fit);
+  const std::size_t peak_bin = TrimAndProfile(grid, o, fit);
+  FitFlanks(grid, peak_bin, o, fit);
   return fit;
 }
 
