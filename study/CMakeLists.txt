@@ -17,6 +17,13 @@ add_custom_target(interlock_version
   COMMENT "Version header with the git revision"
   VERBATIM)
 
+# interlock_virtual_test: the VirtualTest interface and the typed-options framework
+# (virtual_test/option_set.h), which the protocols, describe and the runner build on.
+add_library(interlock_virtual_test STATIC virtual_test/option_set.cc)
+target_include_directories(interlock_virtual_test PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(interlock_virtual_test PUBLIC interlock_engine interlock_config
+                      interlock_store interlock_text)
+
 add_library(interlock_study
   protocols/registry.cc
   protocols/shared/geogrid_specimen.cc
@@ -47,8 +54,9 @@ add_library(interlock_study
 )
 target_include_directories(interlock_study PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 add_dependencies(interlock_study interlock_version)
-target_link_libraries(interlock_study PUBLIC interlock_engine interlock_config interlock_store
-                      interlock_optimizers interlock_lab_metrics interlock_design_methods fmt::fmt)
+target_link_libraries(interlock_study PUBLIC interlock_virtual_test interlock_engine
+                      interlock_config interlock_store interlock_optimizers interlock_lab_metrics
+                      interlock_design_methods fmt::fmt)
 # Lab libraries built from their own folders when present.
 foreach(component interlock_geogrid interlock_clumps interlock_morphology interlock_gradation)
   if(TARGET ${component})

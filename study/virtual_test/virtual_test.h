@@ -23,6 +23,7 @@
 
 #include "study/config/config_error.h"
 #include "study/store/evaluation_record.h"
+#include "study/virtual_test/metric_info.h"
 
 namespace interlock {
 
@@ -30,6 +31,8 @@ namespace interlock {
 // InputError): parameters `check` should have refused. The config fuzz target
 // (tests/fuzz/config_fuzz.cc) counts such a run as a check/run disagreement.
 inline constexpr const char* kBadInputPrefix = "bad input: ";
+
+class OptionSetBase;  // option_set.h
 
 struct TestOutcome {
   EvaluationStatus status = EvaluationStatus::kOk;
@@ -71,6 +74,22 @@ class VirtualTest {
   virtual std::string MetricUnavailable(const nlohmann::json& /*parameters*/,
                                         const std::string& /*metric*/) const {
     return "";
+  }
+
+  // The declaration of the test's options (option_set.h), or null for a test that reads its
+  // JSON itself: what `interlock describe` prints and the design-space check uses. Tests built
+  // on TypedVirtualTest (typed_virtual_test.h) give theirs.
+  virtual const OptionSetBase* option_set() const { return nullptr; }
+  // Unit and meaning of each metric of Metrics(); by default the names alone.
+  virtual std::vector<MetricInfo> MetricInfos() const {
+    std::vector<MetricInfo> infos;
+    for (const std::string& m : Metrics()) infos.push_back({m, "", ""});
+    return infos;
+  }
+  // The parameters as the run uses them, every default filled in (what the store records as
+  // the evaluation's resolved options); by default the parameters as given.
+  virtual nlohmann::json ResolvedParameters(const nlohmann::json& parameters) const {
+    return parameters;
   }
 };
 

@@ -82,6 +82,12 @@ target_link_libraries(lab_method_tests PRIVATE interlock_lab_metrics interlock_d
                       GTest::gtest_main)
 gtest_discover_tests(lab_method_tests DISCOVERY_TIMEOUT 60)
 
+# --- The virtual test interface (study/virtual_test/) ---
+# virtual_test_tests: the typed-options framework (option_set.h, typed_virtual_test.h).
+add_executable(virtual_test_tests virtual_test/option_set_test.cc)
+target_link_libraries(virtual_test_tests PRIVATE interlock_virtual_test GTest::gtest_main)
+gtest_discover_tests(virtual_test_tests DISCOVERY_TIMEOUT 60)
+
 # --- The virtual test protocols (study/protocols/) ---
 # cyclic_tests: the cyclic plate test's parts — layer measurements, parameter checks (seconds) —
 # and, under the `long` label, a whole small specimen prepared and loaded.
