@@ -198,7 +198,8 @@ nlohmann::json OptionSchema(const OptionInfo& info) {
       bounds(info.range, s);
       break;
     case OptionType::kInteger:
-      s["type"] = "integer";
+      s["type"] = info.default_value.is_null() ? nlohmann::json{"integer", "null"}
+                                               : nlohmann::json("integer");
       bounds(info.range, s);
       break;
     case OptionType::kBoolean:

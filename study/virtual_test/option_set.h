@@ -161,6 +161,10 @@ class OptionSet : public OptionSetBase {
                             std::string default_rule, OptionRange range, std::string description);
   OptionSet& Integer(std::string name, int T::*field, std::string unit, int default_value,
                      int lower, int upper, std::string description);
+  // An integer whose default is computed (nullopt when absent; null reads as absent).
+  OptionSet& OptionalInteger(std::string name, std::optional<int> T::*field, std::string unit,
+                             std::string default_rule, int lower, int upper,
+                             std::string description);
   OptionSet& Boolean(std::string name, bool T::*field, bool default_value,
                      std::string description);
   // A string from a fixed set (choices non-empty) or free text (choices empty).
@@ -267,6 +271,29 @@ OptionSet<T>& OptionSet<T>::Integer(std::string name, int T::*field, std::string
     return option_detail::ReadInteger(v, pointer, lower, upper, &(t.*field), issues);
   };
   f.to_json = [field](const T& t) { return nlohmann::json(t.*field); };
+  return Add(std::move(info), std::move(f));
+}
+
+template <class T>
+OptionSet<T>& OptionSet<T>::OptionalInteger(std::string name, std::optional<int> T::*field,
+                                            std::string unit, std::string default_rule,
+                                            int lower, int upper, std::string description) {
+  OptionInfo info{std::move(name), OptionType::kInteger, std::move(unit), std::move(description),
+                  nullptr, std::move(default_rule), OptionRange::Closed(lower, upper), {},
+                  nullptr};
+  option_detail::Field<T> f;
+  f.set_default = [field](T& t) { t.*field = std::nullopt; };
+  f.read = [field, lower, upper](const nlohmann::json& v, const std::string& pointer, T& t,
+                                 std::vector<ConfigIssue>* issues) {
+    if (v.is_null()) return true;
+    int n = 0;
+    if (!option_detail::ReadInteger(v, pointer, lower, upper, &n, issues)) return false;
+    t.*field = n;
+    return true;
+  };
+  f.to_json = [field](const T& t) {
+    return (t.*field).has_value() ? nlohmann::json(*(t.*field)) : nlohmann::json();
+  };
   return Add(std::move(info), std::move(f));
 }
 

@@ -106,6 +106,8 @@ class ParameterReader {
     if (issues_) issues_->push_back({key.empty() ? pointer_ : pointer_ + "/" + key, value, rule});
   }
   const std::string& pointer() const { return pointer_; }
+  const nlohmann::json& parameters() const { return p_; }
+  std::vector<ConfigIssue>* issues() const { return issues_; }
 
  private:
   static std::string Range(double lower, double upper, bool open_lower) {

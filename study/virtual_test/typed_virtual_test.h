@@ -41,7 +41,7 @@ class TypedVirtualTest : public VirtualTest {
   // Computed defaults (OptionalNumber fields) and derived values, after a successful Read.
   virtual void Resolve(Options& /*options*/) const {}
   // Issues of resolved, individually valid options taken together (`parameters` as given, for
-  // naming the key the user wrote).
+  // naming the key the user wrote). Check() and Run() both ask: a run refuses what check does.
   virtual std::vector<ConfigIssue> CheckWith(const Options& /*options*/,
                                              const nlohmann::json& /*parameters*/,
                                              const std::string& /*pointer*/) const {
@@ -75,7 +75,10 @@ class TypedVirtualTest : public VirtualTest {
   TestOutcome Run(const nlohmann::json& parameters, std::uint64_t seed) const final {
     std::vector<ConfigIssue> issues;
     Options o;
-    if (!ReadOptions(parameters, kTestParametersPointer, &o, &issues)) {
+    if (ReadOptions(parameters, kTestParametersPointer, &o, &issues)) {
+      issues = CheckWith(o, parameters, kTestParametersPointer);
+    }
+    if (!issues.empty()) {
       TestOutcome out;
       out.status = EvaluationStatus::kFailed;
       out.message = BadInputMessage(issues);

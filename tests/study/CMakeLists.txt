@@ -119,9 +119,11 @@ target_link_libraries(rib_tensile_tests PRIVATE interlock_study GTest::gtest_mai
 target_compile_definitions(rib_tensile_tests PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(rib_tensile_tests DISCOVERY_TIMEOUT 60)
 
-# geogrid_lab_tests: the geogrid lab protocols of thesis §4.4.4 (study/protocols/flexural/,
+# geogrid_lab_tests: the geogrid options they share (study/protocols/shared/) and the geogrid
+# lab protocols of thesis §4.4.4 (study/protocols/flexural/,
 # study/protocols/compression/).
-add_executable(geogrid_lab_tests protocols/geogrid_lab_test.cc protocols/lab_validity_test.cc)
+add_executable(geogrid_lab_tests protocols/geogrid_lab_test.cc protocols/lab_validity_test.cc
+               protocols/shared/geogrid_specimen_test.cc)
 target_link_libraries(geogrid_lab_tests PRIVATE interlock_study GTest::gtest_main)
 gtest_discover_tests(geogrid_lab_tests DISCOVERY_TIMEOUT 60)
 

@@ -275,6 +275,25 @@ TEST(OptionSet, FindByPointer) {
   EXPECT_EQ(Set().Find("velocity"), nullptr);
 }
 
+struct Counted {
+  std::optional<int> n;
+};
+
+TEST(OptionSet, OptionalInteger) {
+  static const OptionSet<Counted> set = OptionSet<Counted>("counted").OptionalInteger(
+      "n", &Counted::n, "", "the product's", 2, 10, "spheres");
+  Counted c;
+  ASSERT_TRUE(set.Read(nlohmann::json::object(), "", &c, nullptr));
+  EXPECT_FALSE(c.n.has_value());
+  EXPECT_TRUE(set.ToJson(c).at("n").is_null());
+  ASSERT_TRUE(set.Read({{"n", 4}}, "", &c, nullptr));
+  EXPECT_EQ(c.n, 4);
+  std::vector<ConfigIssue> issues;
+  EXPECT_FALSE(set.Read({{"n", 11}}, "", &c, &issues));
+  EXPECT_EQ(issues.at(0).rule, "must be an integer in [2, 10]");
+  EXPECT_EQ(set.JsonSchema().at("properties").at("n").at("maximum"), 10);
+}
+
 struct Flat {
   double speed;
   Grid grid;
@@ -351,6 +370,11 @@ TEST(TypedVirtualTest, RunRefusesInvalidOptions) {
   EXPECT_EQ(good.status, EvaluationStatus::kOk);
   EXPECT_EQ(good.metrics.at("velocity"), 0.25);
   EXPECT_EQ(good.metrics.at("gauge"), 0.5);  // resolved before the run
+  // What CheckWith refuses, the run refuses too.
+  const TestOutcome together = test.Run({{"velocity", 1}}, 1);
+  EXPECT_EQ(together.status, EvaluationStatus::kFailed);
+  EXPECT_NE(together.message.find("makes the gauge too long"), std::string::npos)
+      << together.message;
 }
 
 TEST(TypedVirtualTest, CheckEstimateAndResolvedParameters) {
