@@ -1,7 +1,5 @@
 #include "study/protocols/analytic/analytic.h"
 
-#include <fmt/format.h>
-
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -32,92 +30,56 @@ double RastriginFunction(const std::vector<double>& x) {
   return s;
 }
 
-namespace {
-
-bool IsCoordinateKey(const std::string& key) {
-  return key.size() > 1 && key[0] == 'x' &&
-         key.find_first_not_of("0123456789", 1) == std::string::npos;
+const OptionSet<AnalyticOptions>& AnalyticOptionSet() {
+  using O = AnalyticOptions;
+  static const OptionSet<O> set =
+      OptionSet<O>("closed-form objectives for testing the study machinery")
+          .String("function", &O::function, "", {"sphere", "rosenbrock", "rastrigin"},
+                  "the function (required)")
+          .NumberList("x", &O::x, "", OptionRange::Any(), "the point")
+          .IndexedNumbers("x", &O::coordinate_keys, "", OptionRange::Any(),
+                          "the point's coordinates, one key (design variable) each")
+          .Number("noise_std", &O::noise_std, "", 0.0, OptionRange::NonNegative(),
+                  "standard deviation of the noise added to the value, drawn from the seed")
+          .Number("delay_s", &O::delay_s, "s", 0.0, OptionRange::Closed(0, 60),
+                  "how long each run lasts (a stand-in for a DEM run)")
+          .Rule([](const O& o, const std::string& pointer, std::vector<ConfigIssue>* issues) {
+            if (o.function.empty()) {
+              issues->push_back({pointer + "/function", "", "required key 'function' is missing"});
+            }
+            if (o.x.empty() && o.coordinate_keys.empty()) {
+              issues->push_back({pointer + "/x", "",
+                                 "required: a non-empty 'x' or the coordinates x0, x1, ..."});
+            }
+            if (!o.x.empty() && !o.coordinate_keys.empty()) {
+              issues->push_back({pointer + "/x", nlohmann::json(o.x).dump(),
+                                 "give 'x' or the coordinates x0, x1, ..., not both"});
+            }
+          });
+  return set;
 }
 
-// The point: "x": [...], or the keys x0, x1, ... (one design variable each), in index order.
-std::vector<double> Coordinates(const nlohmann::json& p) {
-  if (p.contains("x")) return p.at("x").get<std::vector<double>>();
-  std::vector<double> x;
-  for (std::size_t i = 0;; ++i) {
-    const auto it = p.find(fmt::format("x{}", i));
-    if (it == p.end()) break;
-    x.push_back(it->get<double>());
-  }
-  return x;
+std::vector<MetricInfo> AnalyticTest::MetricInfos() const {
+  return {{"value", "", "f(x) + noise_std·z(seed)"}, {"x_norm", "", "|x|"}};
 }
 
-}  // namespace
-
-std::vector<ConfigIssue> AnalyticTest::Check(const nlohmann::json& p,
-                                             const std::string& pointer) const {
-  std::vector<ConfigIssue> issues;
-  if (!p.is_object()) {
-    issues.push_back({pointer, p.dump(), "must be an object"});
-    return issues;
-  }
-  for (const auto& [key, value] : p.items()) {
-    if (key != "function" && key != "x" && key != "noise_std" && key != "delay_s" &&
-        !IsCoordinateKey(key)) {
-      issues.push_back({pointer + "/" + key, value.dump(),
-                        "unknown key (allowed: function, x or x0, x1, ..., noise_std, delay_s)"});
-    } else if (IsCoordinateKey(key) && !value.is_number()) {
-      issues.push_back({pointer + "/" + key, value.dump(), "must be a number"});
-    }
-  }
-  const auto f = p.find("function");
-  if (f == p.end()) {
-    issues.push_back({pointer + "/function", "", "required key 'function' is missing"});
-  } else if (!f->is_string() || (*f != "sphere" && *f != "rosenbrock" && *f != "rastrigin")) {
-    issues.push_back({pointer + "/function", f->dump(),
-                      "must be one of [\"sphere\", \"rosenbrock\", \"rastrigin\"]"});
-  }
-  const auto x = p.find("x");
-  if (x == p.end()) {
-    bool any = false;
-    for (const auto& [key, value] : p.items()) any = any || IsCoordinateKey(key);
-    if (!any) issues.push_back({pointer + "/x", "", "required: 'x' or the coordinates x0, x1, ..."});
-    if (any && !p.contains("x0")) {
-      issues.push_back({pointer + "/x0", "", "coordinates must start at x0 and have no gaps"});
-    }
-  } else if (!x->is_array() || x->empty()) {
-    issues.push_back({pointer + "/x", x->dump(), "must be a non-empty array of numbers"});
-  } else {
-    for (std::size_t i = 0; i < x->size(); ++i) {
-      if (!(*x)[i].is_number()) {
-        issues.push_back({fmt::format("{}/x/{}", pointer, i), (*x)[i].dump(), "must be a number"});
-      }
-    }
-  }
-  const auto delay = p.find("delay_s");
-  if (delay != p.end() && (!delay->is_number() || delay->get<double>() < 0.0 ||
-                           delay->get<double>() > 60.0)) {
-    issues.push_back({pointer + "/delay_s", delay->dump(), "must be a number in [0, 60]"});
-  }
-  const auto n = p.find("noise_std");
-  if (n != p.end() && (!n->is_number() || n->get<double>() < 0.0)) {
-    issues.push_back({pointer + "/noise_std", n->dump(), "must be a number >= 0"});
-  }
-  return issues;
+void AnalyticTest::Resolve(AnalyticOptions& o) const {
+  if (o.x.empty()) o.x = o.coordinate_keys;
+  o.coordinate_keys.clear();
 }
 
-std::map<std::string, double> AnalyticTest::Estimate(const nlohmann::json& p) const {
-  return {{"x_norm_estimate", std::sqrt(SphereFunction(Coordinates(p)))},
-          {"estimated_cost", p.value("delay_s", 0.0)}};
+std::map<std::string, double> AnalyticTest::EstimateWith(const AnalyticOptions& o) const {
+  return {{"x_norm_estimate", std::sqrt(SphereFunction(o.x))}, {"estimated_cost", o.delay_s}};
 }
 
-TestOutcome AnalyticTest::Run(const nlohmann::json& p, std::uint64_t seed) const {
+TestOutcome AnalyticTest::RunWith(const AnalyticOptions& o, std::uint64_t seed) const {
   TestOutcome out;
-  const std::vector<double> x = Coordinates(p);
-  const std::string f = p.at("function").get<std::string>();
+  const std::vector<double>& x = o.x;
+  const std::string& f = o.function;
   double value = f == "sphere" ? SphereFunction(x)
                  : f == "rosenbrock" ? RosenbrockFunction(x)
                                      : RastriginFunction(x);
-  const double noise_std = p.value("noise_std", 0.0);
+  const double noise_std = o.noise_std;
   if (noise_std > 0.0) {
     // Box–Muller from the seed alone (common random numbers), independent of the library's
     // distribution implementations so the numbers are the same everywhere.
@@ -126,8 +88,7 @@ TestOutcome AnalyticTest::Run(const nlohmann::json& p, std::uint64_t seed) const
     const double u2 = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
     value += noise_std * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
   }
-  const double delay_s = p.value("delay_s", 0.0);
-  if (delay_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
+  if (o.delay_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(o.delay_s));
   out.metrics["value"] = value;
   out.metrics["x_norm"] = std::sqrt(SphereFunction(x));
   return out;
