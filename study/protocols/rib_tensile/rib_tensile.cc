@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/format.h"
 #include "engine/world.h"
 #include "study/lab/geogrid/tx_patches.h"
 #include "study/protocols/shared/geogrid_specimen.h"
@@ -13,37 +14,9 @@
 namespace interlock {
 namespace {
 
-struct RibTensileOptions {
-  GeogridSpecimen specimen;
-  double pull_velocity = 0.05;
-  double stiffness_strain = 0.005;
-  double max_strain = 0.006;
-  bool to_failure = false;
-  double gauge_length = 0.0;
-  double local_damping = 0.7;
-  int samples = 200;
-};
-
-RibTensileOptions Read(const nlohmann::json& p, const std::string& pointer,
-                       std::vector<ConfigIssue>* issues) {
-  ParameterReader r(p, pointer, issues);
-  RibTensileOptions o;
-  o.specimen = ReadGeogridSpecimen(r);
-  o.pull_velocity = r.Positive("pull_velocity", o.pull_velocity, 10.0);
-  o.stiffness_strain = r.Positive("stiffness_strain", o.stiffness_strain, 0.5);
-  o.to_failure = r.Boolean("to_failure", o.to_failure);
-  o.max_strain = r.Positive("max_strain", o.to_failure ? 0.5 : o.max_strain, 1.0);
-  o.gauge_length = r.Positive("gauge_length", o.specimen.product.rib_length, 10.0);
-  o.local_damping = r.Number("local_damping", o.local_damping, 0.0, 0.99);
-  o.samples = r.Integer("samples", o.samples, 10, 100000);
-  if (!o.to_failure && o.max_strain < o.stiffness_strain) {
-    r.Issue("max_strain", nlohmann::json(o.max_strain).dump(),
-            "must be at least stiffness_strain (" + nlohmann::json(o.stiffness_strain).dump() +
-                "): the stiffness is read on the way");
-  }
-  r.RejectUnknownKeys();
-  return o;
-}
+// max_strain's default: just past the stiffness strain, or far enough to break the rib.
+constexpr double kDefaultMaxStrain = 0.006;
+constexpr double kDefaultMaxStrainToFailure = 0.5;
 
 // The rib in its grips, ready to run (Run() and Estimate() build the same one).
 struct RibScene {
@@ -51,6 +24,7 @@ struct RibScene {
   std::uint32_t grip_minus = 0, grip_plus = 0;  // geometry indices of the grips
 };
 
+// `o` resolved (RibTensileTest::Resolve).
 RibScene MakeRibScene(const RibTensileOptions& o) {
   const GeogridSpecimen& s = o.specimen;
   const geogrid::GeogridGeometry g = geogrid::GenerateSingleRib(s.product);
@@ -86,7 +60,7 @@ RibScene MakeRibScene(const RibTensileOptions& o) {
 // Steps of the pull: each grip moves max_strain · gauge / 2 at pull_velocity.
 std::int64_t PullSteps(const RibTensileOptions& o, double dt) {
   return static_cast<std::int64_t>(
-      std::ceil(o.max_strain * o.gauge_length / (2.0 * o.pull_velocity * dt)));
+      std::ceil(*o.max_strain * *o.gauge_length / (2.0 * o.pull_velocity * dt)));
 }
 
 // Validity (rib_tensile_test.h): the largest speed of a free sphere before the stiffness strain,
@@ -103,11 +77,62 @@ constexpr double kSecondsPerSphereStep = 4e-7;
 
 }  // namespace
 
-std::vector<ConfigIssue> RibTensileTest::Check(const nlohmann::json& parameters,
-                                               const std::string& pointer) const {
+const OptionSet<RibTensileOptions>& RibTensileOptionSet() {
+  using O = RibTensileOptions;
+  static const OptionSet<O> set =
+      OptionSet<O>("single-rib tensile test (ASTM D6637 modified, thesis §4.4.3)")
+          .Include(&O::geogrid, GeogridOptionSet())
+          .Number("pull_velocity", &O::pull_velocity, "m/s", 0.05, OptionRange::OpenClosed(0, 10),
+                  "speed of each grip (0.05: 1e-5 of the rib's wave speed)")
+          .Number("stiffness_strain", &O::stiffness_strain, "1", 0.005,
+                  OptionRange::OpenClosed(0, 0.5), "strain at which the secant stiffness is read")
+          .OptionalNumber("max_strain", &O::max_strain, "1",
+                          FormatNumber(kDefaultMaxStrain) + "; " +
+                              FormatNumber(kDefaultMaxStrainToFailure) + " with to_failure",
+                          OptionRange::OpenClosed(0, 1), "where the pull stops")
+          .Boolean("to_failure", &O::to_failure, false, "pull until a bond breaks")
+          .OptionalNumber("gauge_length", &O::gauge_length, "m", "the rib length",
+                          OptionRange::OpenClosed(0, 10), "strain = extension / gauge length")
+          .Number("local_damping", &O::local_damping, "1", 0.7, OptionRange::Closed(0, 0.99),
+                  "local damping (removes the start-up ringing)")
+          .Integer("samples", &O::samples, "", 200, 10, 100000,
+                   "points of the force–extension curve");
+  return set;
+}
+
+std::vector<MetricInfo> RibTensileTest::MetricInfos() const {
+  return {{"stiffness", "N/m", "secant stiffness at stiffness_strain"},
+          {"force_at_stiffness_strain", "N", "rib force at stiffness_strain"},
+          {"peak_force", "N", "largest rib force of the pull"},
+          {"strain_at_peak", "1", "strain at peak_force"},
+          {"broken_bonds", "", "bonds broken at the end"},
+          {"force_spread", "1", "(max − min bond force) / mean at stiffness_strain"},
+          {"bond_normal_stiffness", "Pa/m", "k̄n used"},
+          {"bond_shear_stiffness", "Pa/m", "k̄s used"},
+          {"radius_multiplier", "1", "λ used"},
+          {"sphere_count", "", "spheres of the rib"},
+          {"steps", "", "steps run"},
+          {"time_step", "s", "time step"}};
+}
+
+void RibTensileTest::Resolve(RibTensileOptions& o) const {
+  o.specimen = MakeGeogridSpecimen(o.geogrid);
+  ResolveGeogridOptions(o.geogrid);
+  if (!o.max_strain) o.max_strain = o.to_failure ? kDefaultMaxStrainToFailure : kDefaultMaxStrain;
+  if (!o.gauge_length) o.gauge_length = o.specimen.product.rib_length;
+}
+
+std::vector<ConfigIssue> RibTensileTest::CheckWith(const RibTensileOptions& o,
+                                                   const nlohmann::json& parameters,
+                                                   const std::string& pointer) const {
   std::vector<ConfigIssue> issues;
-  const RibTensileOptions o = Read(parameters, pointer, &issues);
-  if (!issues.empty()) return issues;
+  if (!o.to_failure && *o.max_strain < o.stiffness_strain) {
+    issues.push_back({pointer + "/max_strain", nlohmann::json(*o.max_strain).dump(),
+                      "must be at least stiffness_strain (" +
+                          nlohmann::json(o.stiffness_strain).dump() +
+                          "): the stiffness is read on the way"});
+    return issues;
+  }
   try {
     const RibScene scene = MakeRibScene(o);
     const double dt = scene.world.time_step();
@@ -138,10 +163,7 @@ std::vector<std::string> RibTensileTest::Estimates() const {
   return {"estimated_time_step", "estimated_steps", "estimated_cost"};
 }
 
-std::map<std::string, double> RibTensileTest::Estimate(const nlohmann::json& parameters) const {
-  std::vector<ConfigIssue> issues;
-  const RibTensileOptions o = Read(parameters, "", &issues);
-  if (!issues.empty()) return {};  // an invalid point has no estimate (Check() says why)
+std::map<std::string, double> RibTensileTest::EstimateWith(const RibTensileOptions& o) const {
   try {
     const RibScene scene = MakeRibScene(o);
     const double dt = scene.world.time_step();
@@ -163,9 +185,9 @@ std::vector<std::string> RibTensileTest::Metrics() const {
           "time_step"};
 }
 
-TestOutcome RibTensileTest::Run(const nlohmann::json& parameters, std::uint64_t) const {
-  const RibTensileOptions o = Read(parameters, "", nullptr);
+TestOutcome RibTensileTest::RunWith(const RibTensileOptions& o, std::uint64_t) const {
   const GeogridSpecimen& s = o.specimen;
+  const double gauge_length = *o.gauge_length;
   RibScene scene = MakeRibScene(o);
   World& world = scene.world;
   TestOutcome out;
@@ -175,7 +197,7 @@ TestOutcome RibTensileTest::Run(const nlohmann::json& parameters, std::uint64_t)
   const std::size_t bond_count = world.bonds().size();
 
   TimeSeries curve{"force_vs_extension", "extension [m]", "force [N]", {0.0}, {0.0}};
-  const double target_extension = o.stiffness_strain * o.gauge_length;
+  const double target_extension = o.stiffness_strain * gauge_length;
   double force_at_target = NAN, spread_at_target = NAN;
   double peak_force = 0.0, strain_at_peak = 0.0;
   double previous_extension = 0.0, previous_force = 0.0;
@@ -195,7 +217,7 @@ TestOutcome RibTensileTest::Run(const nlohmann::json& parameters, std::uint64_t)
         status = world.Step();
         peak_force = std::max(peak_force, mean_bond_force());
         if (peak_force == mean_bond_force()) {
-          strain_at_peak = 2.0 * o.pull_velocity * world.time() / o.gauge_length;
+          strain_at_peak = 2.0 * o.pull_velocity * world.time() / gauge_length;
         }
       }
     } else {
@@ -218,7 +240,7 @@ TestOutcome RibTensileTest::Run(const nlohmann::json& parameters, std::uint64_t)
                                    "strain {}: the stiffness is not measured (bond stiffness "
                                    "{:.3g} Pa/m against a tensile strength of {:.3g} Pa)",
                                    world.BrokenBondCount(), bond_count,
-                                   extension / o.gauge_length, o.stiffness_strain,
+                                   extension / gauge_length, o.stiffness_strain,
                                    s.bond.normal_stiffness, s.bond.tensile_strength));
       double fastest = 0.0;
       for (std::size_t i = 0; i < world.bodies().size(); ++i) {
@@ -245,7 +267,7 @@ TestOutcome RibTensileTest::Run(const nlohmann::json& parameters, std::uint64_t)
     curve.y.push_back(force);
     if (force > peak_force) {
       peak_force = force;
-      strain_at_peak = extension / o.gauge_length;
+      strain_at_peak = extension / gauge_length;
     }
     if (std::isnan(force_at_target) && extension >= target_extension) {
       // Linear interpolation between the two samples around the target extension.

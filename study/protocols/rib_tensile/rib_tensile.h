@@ -9,15 +9,10 @@
 // stiffness_strain, with strain = extension / gauge length (the rib length by default) — the
 // figure the product table's target_stiffness holds (thesis Table 4.1: K at 0.5% strain).
 //
-// Parameters: the GeogridSpecimen keys (geogrid_specimen.h) and
-//   pull_velocity     speed of each grip [m/s] (default 0.05: 1e-5 of the rib's wave speed)
-//   stiffness_strain  strain at which the secant stiffness is read (default 0.005)
-//   max_strain        where the pull stops (default 0.006; to_failure: 0.5)
-//   to_failure        pull until a bond breaks (default false)
-//   gauge_length      [m] (default: the rib length)
-//   local_damping     (default 0.7) removes the start-up ringing
-//   samples           points of the force–extension curve (default 200)
-// Metrics: stiffness [N/m] (at stiffness_strain), force_at_stiffness_strain [N], peak_force [N],
+// Options: `interlock describe rib_tensile` (RibTensileOptionSet() in rib_tensile.cc): the
+// geogrid options (geogrid_specimen.h) and the pull's own (grip speed, the strain the stiffness
+// is read at, where the pull stops, gauge length, damping, samples of the curve).
+// Metrics (units: MetricInfos()): stiffness [N/m] (at stiffness_strain), force_at_stiffness_strain [N], peak_force [N],
 // strain_at_peak, broken_bonds, force_spread (max−min bond force over mean at the stiffness
 // strain: near 0 when the pull is quasi-static), bond_normal_stiffness, bond_shear_stiffness
 // [Pa/m], radius_multiplier, sphere_count, steps, time_step [s].
@@ -37,19 +32,43 @@
 // 4e-7 s, measured on the build machine; an upper bound with to_failure).
 #pragma once
 
-#include "study/virtual_test/virtual_test.h"
+#include <optional>
+
+#include "study/protocols/shared/geogrid_specimen.h"
+#include "study/virtual_test/typed_virtual_test.h"
 
 namespace interlock {
 
-class RibTensileTest : public VirtualTest {
+// Defaults: RibTensileOptionSet().
+struct RibTensileOptions {
+  GeogridOptions geogrid;  // the keys beside the pull's own
+  double pull_velocity;
+  double stiffness_strain;
+  std::optional<double> max_strain;    // computed: depends on to_failure
+  bool to_failure;
+  std::optional<double> gauge_length;  // computed: the rib length
+  double local_damping;
+  int samples;
+  GeogridSpecimen specimen;  // derived by Resolve()
+};
+
+const OptionSet<RibTensileOptions>& RibTensileOptionSet();
+
+class RibTensileTest : public TypedVirtualTest<RibTensileOptions> {
  public:
   std::string name() const override { return "rib_tensile"; }
-  std::vector<ConfigIssue> Check(const nlohmann::json& parameters,
-                                 const std::string& pointer) const override;
   std::vector<std::string> Metrics() const override;
-  TestOutcome Run(const nlohmann::json& parameters, std::uint64_t seed) const override;
+  std::vector<MetricInfo> MetricInfos() const override;
   std::vector<std::string> Estimates() const override;
-  std::map<std::string, double> Estimate(const nlohmann::json& parameters) const override;
+  const OptionSet<RibTensileOptions>& Declaration() const override {
+    return RibTensileOptionSet();
+  }
+  void Resolve(RibTensileOptions& options) const override;
+  std::vector<ConfigIssue> CheckWith(const RibTensileOptions& options,
+                                     const nlohmann::json& parameters,
+                                     const std::string& pointer) const override;
+  TestOutcome RunWith(const RibTensileOptions& options, std::uint64_t seed) const override;
+  std::map<std::string, double> EstimateWith(const RibTensileOptions& options) const override;
 };
 
 }  // namespace interlock

@@ -89,6 +89,38 @@ StudyOutcome RunConfig(const std::string& file, const std::string& out_dir,
   return RunStudy(spec, loaded.document.dump(), options);
 }
 
+TEST(RibTensileTest, AnInvalidValueIsAFailedRunNotTheDefault) {
+  // Before: a sweep over radius_multiplier from -3 ran λ = -3 as the default 1.14, "ok".
+  const TestOutcome out = RibTensileTest().Run({{"radius_multiplier", -3}}, 1);
+  EXPECT_EQ(out.status, EvaluationStatus::kFailed);
+  EXPECT_EQ(out.message.rfind(kBadInputPrefix, 0), 0u) << out.message;
+  EXPECT_NE(out.message.find("/test/parameters/radius_multiplier = -3: must be in (0, 1000]"),
+            std::string::npos)
+      << out.message;
+  EXPECT_TRUE(out.metrics.empty());
+  // What check refuses beyond single values, the run refuses too.
+  const TestOutcome short_pull = RibTensileTest().Run({{"max_strain", 0.001}}, 1);
+  EXPECT_EQ(short_pull.status, EvaluationStatus::kFailed);
+  EXPECT_NE(short_pull.message.find("must be at least stiffness_strain"), std::string::npos)
+      << short_pull.message;
+}
+
+TEST(RibTensileTest, ResolvedParametersFillTheComputedDefaults) {
+  const RibTensileTest test;
+  const nlohmann::json r = test.ResolvedParameters({{"product", "TX140"}});
+  const geogrid::GeogridProduct& tx140 = geogrid::FindProduct("TX140");
+  EXPECT_EQ(r.at("gauge_length"), tx140.rib_length);
+  EXPECT_EQ(r.at("max_strain"), 0.006);
+  EXPECT_EQ(r.at("radius_multiplier"), tx140.radius_multiplier);
+  EXPECT_EQ(r.at("pull_velocity"), 0.05);
+  EXPECT_EQ(test.ResolvedParameters({{"to_failure", true}}).at("max_strain"), 0.5);
+  EXPECT_TRUE(test.Check(r, "/test/parameters").empty()) << r.dump();
+  ASSERT_NE(test.option_set(), nullptr);
+  EXPECT_EQ(test.option_set()->Find("/bond_tensile_strength")->unit, "Pa");
+  EXPECT_EQ(test.MetricInfos().size(), test.Metrics().size());
+  EXPECT_EQ(test.MetricInfos().front().unit, "N/m");
+}
+
 TEST(RibCalibration, ShippedConfigsMeetTheirTargetsWithinThirtyEvaluations) {
   const std::string dir = testing::TempDir() + "/rib-calibration";
   for (const auto& [file, target] : std::vector<std::pair<std::string, double>>{
