@@ -74,7 +74,14 @@ struct OptionInfo {
   OptionRange range;              // numbers, integers, number-list elements
   std::vector<std::string> choices;       // strings with a fixed set of values (empty: free text)
   const OptionSetBase* nested = nullptr;  // kObject
+  // Non-empty for a family of numbered keys (IndexedNumbers): "x" for x0, x1, ...; the name is
+  // then "x0, x1, ...".
+  std::string index_prefix;
 };
+
+// Whether `key` is `prefix` followed by an index (0, or digits without a leading zero); the
+// index in *index.
+bool IsIndexedKey(const std::string& key, const std::string& prefix, std::size_t* index);
 
 // The type-erased face of a declaration: what describe, the schema and the design-space check
 // use.
@@ -138,7 +145,17 @@ struct Field {
                      std::vector<ConfigIssue>*)>
       read;
   std::function<nlohmann::json(const T&)> to_json;
+  // A family of numbered keys (IndexedNumbers): reads all of them from the parameters.
+  std::string index_prefix;
+  std::function<bool(const nlohmann::json& parameters, const std::string& pointer, T&,
+                     std::vector<ConfigIssue>*)>
+      read_family;
 };
+
+// Reads the keys prefix0, prefix1, ... of `parameters` in index order (no gaps).
+bool ReadIndexedNumbers(const nlohmann::json& parameters, const std::string& pointer,
+                        const std::string& prefix, const OptionRange& range,
+                        std::vector<double>* out, std::vector<ConfigIssue>* issues);
 
 }  // namespace option_detail
 
@@ -172,6 +189,11 @@ class OptionSet : public OptionSetBase {
                     std::vector<std::string> choices, std::string description);
   OptionSet& NumberList(std::string name, std::vector<double> T::*field, std::string unit,
                         OptionRange element_range, std::string description);  // default []
+  // Numbered keys prefix0, prefix1, ... (one design variable each), read into `field` in index
+  // order; they must start at 0 and have no gaps. Default: none. ToJson writes them back as
+  // keys.
+  OptionSet& IndexedNumbers(std::string prefix, std::vector<double> T::*field, std::string unit,
+                            OptionRange range, std::string description);
   // A nested object {"name": {...}} read with `nested` (which must outlive this set: a
   // function-local static).
   template <class U>
@@ -225,7 +247,7 @@ OptionSet<T>& OptionSet<T>::Number(std::string name, double T::*field, std::stri
                                    double default_value, OptionRange range,
                                    std::string description) {
   OptionInfo info{std::move(name), OptionType::kNumber, std::move(unit), std::move(description),
-                  option_detail::NumberJson(default_value), "", range, {}, nullptr};
+                  option_detail::NumberJson(default_value), "", range, {}, nullptr, ""};
   option_detail::Field<T> f;
   f.set_default = [field, default_value](T& t) { t.*field = default_value; };
   f.read = [field, range](const nlohmann::json& v, const std::string& pointer, T& t,
@@ -241,7 +263,7 @@ OptionSet<T>& OptionSet<T>::OptionalNumber(std::string name, std::optional<doubl
                                            std::string unit, std::string default_rule,
                                            OptionRange range, std::string description) {
   OptionInfo info{std::move(name), OptionType::kNumber, std::move(unit), std::move(description),
-                  nullptr, std::move(default_rule), range, {}, nullptr};
+                  nullptr, std::move(default_rule), range, {}, nullptr, ""};
   option_detail::Field<T> f;
   f.set_default = [field](T& t) { t.*field = std::nullopt; };
   f.read = [field, range](const nlohmann::json& v, const std::string& pointer, T& t,
@@ -263,7 +285,7 @@ OptionSet<T>& OptionSet<T>::Integer(std::string name, int T::*field, std::string
                                     int default_value, int lower, int upper,
                                     std::string description) {
   OptionInfo info{std::move(name), OptionType::kInteger, std::move(unit), std::move(description),
-                  default_value, "", OptionRange::Closed(lower, upper), {}, nullptr};
+                  default_value, "", OptionRange::Closed(lower, upper), {}, nullptr, ""};
   option_detail::Field<T> f;
   f.set_default = [field, default_value](T& t) { t.*field = default_value; };
   f.read = [field, lower, upper](const nlohmann::json& v, const std::string& pointer, T& t,
@@ -280,7 +302,7 @@ OptionSet<T>& OptionSet<T>::OptionalInteger(std::string name, std::optional<int>
                                             int lower, int upper, std::string description) {
   OptionInfo info{std::move(name), OptionType::kInteger, std::move(unit), std::move(description),
                   nullptr, std::move(default_rule), OptionRange::Closed(lower, upper), {},
-                  nullptr};
+                  nullptr, ""};
   option_detail::Field<T> f;
   f.set_default = [field](T& t) { t.*field = std::nullopt; };
   f.read = [field, lower, upper](const nlohmann::json& v, const std::string& pointer, T& t,
@@ -301,7 +323,7 @@ template <class T>
 OptionSet<T>& OptionSet<T>::Boolean(std::string name, bool T::*field, bool default_value,
                                     std::string description) {
   OptionInfo info{std::move(name), OptionType::kBoolean, "", std::move(description),
-                  default_value, "", OptionRange::Any(), {}, nullptr};
+                  default_value, "", OptionRange::Any(), {}, nullptr, ""};
   option_detail::Field<T> f;
   f.set_default = [field, default_value](T& t) { t.*field = default_value; };
   f.read = [field](const nlohmann::json& v, const std::string& pointer, T& t,
@@ -317,7 +339,7 @@ OptionSet<T>& OptionSet<T>::String(std::string name, std::string T::*field,
                                    std::string default_value, std::vector<std::string> choices,
                                    std::string description) {
   OptionInfo info{std::move(name), OptionType::kString, "", std::move(description),
-                  default_value, "", OptionRange::Any(), choices, nullptr};
+                  default_value, "", OptionRange::Any(), choices, nullptr, ""};
   option_detail::Field<T> f;
   f.set_default = [field, default_value](T& t) { t.*field = default_value; };
   f.read = [field, choices](const nlohmann::json& v, const std::string& pointer, T& t,
@@ -334,7 +356,7 @@ OptionSet<T>& OptionSet<T>::NumberList(std::string name, std::vector<double> T::
                                        std::string description) {
   OptionInfo info{std::move(name), OptionType::kNumberList, std::move(unit),
                   std::move(description), nlohmann::json::array(), "", element_range, {},
-                  nullptr};
+                  nullptr, ""};
   option_detail::Field<T> f;
   f.set_default = [field](T& t) { (t.*field).clear(); };
   f.read = [field, element_range](const nlohmann::json& v, const std::string& pointer, T& t,
@@ -350,11 +372,32 @@ OptionSet<T>& OptionSet<T>::NumberList(std::string name, std::vector<double> T::
 }
 
 template <class T>
+OptionSet<T>& OptionSet<T>::IndexedNumbers(std::string prefix, std::vector<double> T::*field,
+                                           std::string unit, OptionRange range,
+                                           std::string description) {
+  OptionInfo info{prefix + "0, " + prefix + "1, ...", OptionType::kNumber, std::move(unit),
+                  std::move(description), nullptr, "none", range, {}, nullptr, prefix};
+  option_detail::Field<T> f;
+  f.set_default = [field](T& t) { (t.*field).clear(); };
+  f.index_prefix = prefix;
+  f.read_family = [field, prefix, range](const nlohmann::json& p, const std::string& pointer,
+                                         T& t, std::vector<ConfigIssue>* issues) {
+    return option_detail::ReadIndexedNumbers(p, pointer, prefix, range, &(t.*field), issues);
+  };
+  f.to_json = [field](const T& t) {
+    nlohmann::json list = nlohmann::json::array();
+    for (double x : t.*field) list.push_back(option_detail::NumberJson(x));
+    return list;
+  };
+  return Add(std::move(info), std::move(f));
+}
+
+template <class T>
 template <class U>
 OptionSet<T>& OptionSet<T>::Object(std::string name, U T::*field, const OptionSet<U>& nested,
                                    std::string description) {
   OptionInfo info{std::move(name), OptionType::kObject, "", std::move(description),
-                  nested.ToJson(nested.Defaults()), "", OptionRange::Any(), {}, &nested};
+                  nested.ToJson(nested.Defaults()), "", OptionRange::Any(), {}, &nested, ""};
   const OptionSet<U>* n = &nested;
   option_detail::Field<T> f;
   f.set_default = [field, n](T& t) { t.*field = n->Defaults(); };
@@ -393,7 +436,7 @@ template <class T>
 OptionSet<T>& OptionSet<T>::Json(std::string name, nlohmann::json T::*field,
                                  std::string description, JsonCheck check) {
   OptionInfo info{std::move(name), OptionType::kJson, "", std::move(description), nullptr, "",
-                  OptionRange::Any(), {}, nullptr};
+                  OptionRange::Any(), {}, nullptr, ""};
   option_detail::Field<T> f;
   f.set_default = [field](T& t) { t.*field = nullptr; };
   f.read = [field, check](const nlohmann::json& v, const std::string& pointer, T& t,
@@ -438,11 +481,19 @@ bool OptionSet<T>::Read(const nlohmann::json& parameters, const std::string& poi
     for (const auto& [key, value] : parameters.items()) {
       const std::string at = pointer + "/" + key;
       const auto it = index_.find(key);
-      if (it == index_.end()) {
-        option_detail::AddIssue(&found, at, value, UnknownKeyRule());
+      if (it != index_.end() && fields_[it->second].read) {
+        fields_[it->second].read(value, at, *out, &found);
         continue;
       }
-      fields_[it->second].read(value, at, *out, &found);
+      bool in_family = false;
+      std::size_t index = 0;
+      for (const auto& f : fields_) {
+        in_family = in_family || (f.read_family && IsIndexedKey(key, f.index_prefix, &index));
+      }
+      if (!in_family) option_detail::AddIssue(&found, at, value, UnknownKeyRule());
+    }
+    for (const auto& f : fields_) {
+      if (f.read_family) f.read_family(parameters, pointer, *out, &found);
     }
   }
   if (found.empty()) {
@@ -456,7 +507,16 @@ bool OptionSet<T>::Read(const nlohmann::json& parameters, const std::string& poi
 template <class T>
 nlohmann::json OptionSet<T>::ToJson(const T& options) const {
   nlohmann::json j = nlohmann::json::object();
-  for (std::size_t i = 0; i < fields_.size(); ++i) j[infos()[i].name] = fields_[i].to_json(options);
+  for (std::size_t i = 0; i < fields_.size(); ++i) {
+    const nlohmann::json value = fields_[i].to_json(options);
+    if (fields_[i].read_family) {
+      for (std::size_t k = 0; k < value.size(); ++k) {
+        j[fields_[i].index_prefix + std::to_string(k)] = value[k];
+      }
+    } else {
+      j[infos()[i].name] = value;
+    }
+  }
   return j;
 }
 

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "engine/error.h"
+#include "engine/format.h"
 #include "engine/world.h"
 #include "study/lab/geogrid/tx_patches.h"
 #include "study/protocols/shared/geogrid_specimen.h"
@@ -19,45 +20,9 @@ namespace {
 // `arched` needs the junctions' deflection this close to the arch mode (cosine similarity).
 constexpr double kArchedCoherence = 0.8;
 
-struct CompressionOptions {
-  GeogridSpecimen specimen;
-  int nx = 5;
-  int ny = 4;
-  double strain = 0.05;
-  int push_steps = 50'000;
-  int hold_steps = 0;
-  double perturbation = 0.0;      // [m]; set from the sphere radius when not given
-  double buckle_threshold = 0.0;  // [m]; likewise
-  bool gravity = false;
-  double local_damping = 0.7;
-  double mass_scale = 1.0;
-  double time_step_safety = 0.8;
-  int samples = 50;
-  int threads = 1;
-};
-
-CompressionOptions Read(const nlohmann::json& p, const std::string& pointer,
-                        std::vector<ConfigIssue>* issues) {
-  ParameterReader r(p, pointer, issues);
-  CompressionOptions o;
-  o.specimen = ReadGeogridSpecimen(r);
-  const double radius = o.specimen.product.sphere_radius;
-  o.nx = r.Integer("nx", o.nx, 1, 200);
-  o.ny = r.Integer("ny", o.ny, 1, 200);
-  o.strain = r.Positive("strain", o.strain, 0.5);
-  o.push_steps = r.Integer("push_steps", o.push_steps, 1, 2'000'000'000);
-  o.hold_steps = r.Integer("hold_steps", o.hold_steps, 0, 2'000'000'000);
-  o.perturbation = r.Number("perturbation", 0.01 * radius, 0.0, 1.0);
-  o.buckle_threshold = r.Positive("buckle_threshold", 5.0 * radius, 10.0);
-  o.gravity = r.Boolean("gravity", o.gravity);
-  o.local_damping = r.Number("local_damping", o.local_damping, 0.0, 0.99);
-  o.mass_scale = r.Positive("mass_scale", o.mass_scale, 1e12);
-  o.time_step_safety = ReadTimeStepFraction(r, "time_step_safety", o.time_step_safety);
-  o.samples = r.Integer("samples", o.samples, 1, 100'000);
-  o.threads = r.Integer("threads", o.threads, 0, 1024);
-  r.RejectUnknownKeys();
-  return o;
-}
+// The imperfection's and the buckling threshold's defaults, in rib-sphere radii.
+constexpr double kDefaultPerturbationRadii = 0.01;
+constexpr double kDefaultBuckleThresholdRadii = 5.0;
 
 // Uniform in [−1, 1) from the generator's bits alone, the same on every platform (as the
 // analytic test draws its noise).
@@ -103,21 +68,72 @@ constexpr double kSecondsPerSphereStep = 2.2e-7;
 
 }  // namespace
 
-std::vector<ConfigIssue> CompressionTest::Check(const nlohmann::json& parameters,
-                                                const std::string& pointer) const {
-  std::vector<ConfigIssue> issues;
-  Read(parameters, pointer, &issues);
-  return issues;
+const OptionSet<CompressionOptions>& CompressionOptionSet() {
+  using O = CompressionOptions;
+  static const OptionSet<O> set =
+      OptionSet<O>("in-plane compression of a finite geogrid patch (thesis §4.4.4)")
+          .Include(&O::geogrid, GeogridOptionSet())
+          .Integer("nx", &O::nx, "", 5, 1, 200, "patch size along the push, in junctions")
+          .Integer("ny", &O::ny, "", 4, 1, 200, "patch size across the push")
+          .Number("strain", &O::strain, "1", 0.05, OptionRange::OpenClosed(0, 0.5),
+                  "compressive strain of the push")
+          .Integer("push_steps", &O::push_steps, "", 50'000, 1, 2'000'000'000,
+                   "steps of the push (50,000, the thesis's)")
+          .Integer("hold_steps", &O::hold_steps, "", 0, 0, 2'000'000'000,
+                   "steps held at the final shortening")
+          .OptionalNumber("perturbation", &O::perturbation, "m",
+                          FormatNumber(kDefaultPerturbationRadii) + " × sphere radius",
+                          OptionRange::Closed(0, 1), "out-of-plane imperfection amplitude")
+          .OptionalNumber("buckle_threshold", &O::buckle_threshold, "m",
+                          FormatNumber(kDefaultBuckleThresholdRadii) + " × sphere radius",
+                          OptionRange::OpenClosed(0, 10), "out-of-plane deflection that counts "
+                                                          "as buckled")
+          .Boolean("gravity", &O::gravity, false, "g = 9.81 m/s² along −z")
+          .Number("local_damping", &O::local_damping, "1", 0.7, OptionRange::Closed(0, 0.99),
+                  "PFC local damping")
+          .Number("mass_scale", &O::mass_scale, "1", 1.0, OptionRange::OpenClosed(0, 1e12),
+                  "inertia multiplier, weight unchanged")
+          .Number("time_step_safety", &O::time_step_safety, "1", 0.8,
+                  OptionRange::OpenClosed(0, 1), "fraction of the critical time step")
+          .Integer("samples", &O::samples, "", 50, 1, 100'000, "points of the series")
+          .Integer("threads", &O::threads, "", 1, 0, 1024, "OpenMP threads")
+          .Rule([](const O& o, const std::string& pointer, std::vector<ConfigIssue>* issues) {
+            CheckTimeStepFraction(o.time_step_safety, pointer + "/time_step_safety", issues);
+          });
+  return set;
+}
+
+void CompressionTest::Resolve(CompressionOptions& o) const {
+  o.specimen = MakeGeogridSpecimen(o.geogrid);
+  ResolveGeogridOptions(o.geogrid);
+  const double radius = o.specimen.product.sphere_radius;
+  if (!o.perturbation) o.perturbation = kDefaultPerturbationRadii * radius;
+  if (!o.buckle_threshold) o.buckle_threshold = kDefaultBuckleThresholdRadii * radius;
+}
+
+std::vector<MetricInfo> CompressionTest::MetricInfos() const {
+  return {{"max_out_of_plane", "m", "max |z − z0| over all spheres"},
+          {"junction_out_of_plane", "m", "max |z − z0| over the free junctions"},
+          {"arch_coherence", "1", "|cosine| of the junctions' deflection with the arch mode"},
+          {"arch_ratio", "1", "max_out_of_plane / L"},
+          {"buckled", "", "1 when max_out_of_plane > buckle_threshold"},
+          {"arched", "", "1 when the junctions arched beyond buckle_threshold"},
+          {"in_plane_shortening", "m", "imposed displacement of the +x edge"},
+          {"strain", "1", "in_plane_shortening / L"},
+          {"peak_force", "N", "largest compressive reaction on the clamped edge"},
+          {"final_force", "N", "compressive reaction at the end"},
+          {"broken_bonds", "", "bonds broken at the end"},
+          {"sphere_count", "", "spheres of the patch"},
+          {"steps", "", "steps run"},
+          {"radius_multiplier", "1", "λ used"},
+          {"time_step", "s", "time step"}};
 }
 
 std::vector<std::string> CompressionTest::Estimates() const {
   return {"estimated_steps", "estimated_cost"};
 }
 
-std::map<std::string, double> CompressionTest::Estimate(const nlohmann::json& parameters) const {
-  std::vector<ConfigIssue> issues;
-  const CompressionOptions o = Read(parameters, "", &issues);
-  if (!issues.empty()) return {};  // an invalid point has no estimate (Check() says why)
+std::map<std::string, double> CompressionTest::EstimateWith(const CompressionOptions& o) const {
   try {
     const geogrid::GeogridGeometry g = geogrid::GenerateFinitePatch(o.specimen.product, o.nx, o.ny);
     // The push and the hold are counted in steps, whatever the time step.
@@ -130,26 +146,13 @@ std::map<std::string, double> CompressionTest::Estimate(const nlohmann::json& pa
 }
 
 std::vector<std::string> CompressionTest::Metrics() const {
-  return {"max_out_of_plane",
-          "junction_out_of_plane",
-          "arch_coherence",
-          "arch_ratio",
-          "buckled",
-          "arched",
-          "in_plane_shortening",
-          "strain",
-          "peak_force",
-          "final_force",
-          "broken_bonds",
-          "sphere_count",
-          "steps",
-          "radius_multiplier",
-          "time_step"};
+  std::vector<std::string> names;
+  for (const MetricInfo& m : MetricInfos()) names.push_back(m.name);
+  return names;
 }
 
-TestOutcome CompressionTest::Run(const nlohmann::json& parameters, std::uint64_t seed) const {
+TestOutcome CompressionTest::RunWith(const CompressionOptions& o, std::uint64_t seed) const {
   TestOutcome out;
-  const CompressionOptions o = Read(parameters, "", nullptr);
   const GeogridSpecimen& s = o.specimen;
   geogrid::GeogridGeometry g;
   try {
@@ -162,7 +165,7 @@ TestOutcome CompressionTest::Run(const nlohmann::json& parameters, std::uint64_t
   const double length = o.nx * s.product.rib_length;  // junction centre to junction centre
   // The imperfection, from the seed alone (common random numbers across design points).
   std::mt19937_64 rng(seed);
-  for (Vec3& x : g.position) x.z += o.perturbation * Symmetric(rng);
+  for (Vec3& x : g.position) x.z += *o.perturbation * Symmetric(rng);
 
   WorldOptions wo;
   wo.gravity = o.gravity ? Vec3{0.0, 0.0, -9.81} : Vec3{0.0, 0.0, 0.0};
@@ -263,8 +266,8 @@ TestOutcome CompressionTest::Run(const nlohmann::json& parameters, std::uint64_t
   r["junction_out_of_plane"] = m.junction;
   r["arch_coherence"] = coherence;
   r["arch_ratio"] = m.all / length;
-  r["buckled"] = m.all > o.buckle_threshold ? 1.0 : 0.0;
-  r["arched"] = m.junction > o.buckle_threshold && coherence > kArchedCoherence ? 1.0 : 0.0;
+  r["buckled"] = m.all > *o.buckle_threshold ? 1.0 : 0.0;
+  r["arched"] = m.junction > *o.buckle_threshold && coherence > kArchedCoherence ? 1.0 : 0.0;
   r["in_plane_shortening"] = shortening;
   r["strain"] = o.strain;
   r["peak_force"] = peak_force;

@@ -60,35 +60,52 @@
 // Estimates: estimated_steps (push_steps + hold_steps) and estimated_cost [s] (steps × spheres
 // × 2.2e-7 s, measured on the build machine).
 //
-// Parameters: the GeogridSpecimen keys (geogrid_specimen.h: product, radius_multiplier,
-// bond_normal_stiffness, ...) and
-//   nx, ny            patch size (default 5 × 4: 0.30 m × 0.21 m of TX190L, 1,792 spheres)
-//   strain            compressive strain of the push (default 0.05)
-//   push_steps        steps of the push (default 50,000, the thesis's)
-//   hold_steps        steps held at the final shortening (default 0)
-//   perturbation      out-of-plane imperfection amplitude [m] (default 0.01 × sphere radius)
-//   buckle_threshold  [m] (default 5 × sphere radius)
-//   gravity           true: g = 9.81 m/s² along −z (default false)
-//   local_damping     (default 0.7)
-//   mass_scale        inertia multiplier, weight unchanged (default 1)
-//   time_step_safety  fraction of the critical time step (default 0.8)
-//   samples           points of the series (default 50)
-//   threads           OpenMP threads (default 1)
+// Options: `interlock describe sheet_compression` (CompressionOptionSet() in compression.cc):
+// the geogrid options (geogrid_specimen.h) and the push's (patch size nx × ny, 5 × 4 by default:
+// 0.30 m × 0.21 m of TX190L, 1,792 spheres; strain, push and hold steps, the imperfection, the
+// buckling threshold, gravity, damping, mass scale, time-step fraction, samples, threads).
 #pragma once
 
-#include "study/virtual_test/virtual_test.h"
+#include <optional>
+
+#include "study/protocols/shared/geogrid_specimen.h"
+#include "study/virtual_test/typed_virtual_test.h"
 
 namespace interlock {
 
-class CompressionTest : public VirtualTest {
+// Defaults: CompressionOptionSet().
+struct CompressionOptions {
+  GeogridOptions geogrid;  // the keys beside the push's own
+  int nx;
+  int ny;
+  double strain;
+  int push_steps;
+  int hold_steps;
+  std::optional<double> perturbation;      // [m]; computed from the sphere radius
+  std::optional<double> buckle_threshold;  // [m]; likewise
+  bool gravity;
+  double local_damping;
+  double mass_scale;
+  double time_step_safety;
+  int samples;
+  int threads;
+  GeogridSpecimen specimen;  // derived by Resolve()
+};
+
+const OptionSet<CompressionOptions>& CompressionOptionSet();
+
+class CompressionTest : public TypedVirtualTest<CompressionOptions> {
  public:
   std::string name() const override { return "sheet_compression"; }
-  std::vector<ConfigIssue> Check(const nlohmann::json& parameters,
-                                 const std::string& pointer) const override;
   std::vector<std::string> Metrics() const override;
-  TestOutcome Run(const nlohmann::json& parameters, std::uint64_t seed) const override;
+  std::vector<MetricInfo> MetricInfos() const override;
   std::vector<std::string> Estimates() const override;
-  std::map<std::string, double> Estimate(const nlohmann::json& parameters) const override;
+  const OptionSet<CompressionOptions>& Declaration() const override {
+    return CompressionOptionSet();
+  }
+  void Resolve(CompressionOptions& options) const override;
+  TestOutcome RunWith(const CompressionOptions& options, std::uint64_t seed) const override;
+  std::map<std::string, double> EstimateWith(const CompressionOptions& options) const override;
 };
 
 }  // namespace interlock

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "engine/error.h"
+#include "engine/format.h"
 #include "engine/world.h"
 #include "study/lab/geogrid/tx_patches.h"
 #include "study/protocols/shared/geogrid_specimen.h"
@@ -50,57 +51,9 @@ constexpr double kPi = std::numbers::pi;
 constexpr std::int64_t kCheckInterval = 20;  // steps between kinetic-energy checks
 constexpr double kMinOverhang = 0.1;         // [rib lengths]: shorter stages are skipped
 
-struct FlexuralOptions {
-  GeogridSpecimen specimen;
-  int hexagons = 4;
-  int edge_steps = 2;
-  double edge_step = 0.5;  // [rib lengths]
-  bool kinetic = true;     // settling = "kinetic" (else "local")
-  double local_damping = 0.0;
-  double kinetic_tolerance = 1e-5;
-  std::int64_t max_steps_per_stage = 3'000'000;
-  double mass_scale = 1.0;
-  double time_step_safety = 0.8;
-  double gravity = 9.81;
-  int threads = 1;
-};
-
-FlexuralOptions Read(const nlohmann::json& p, const std::string& pointer,
-                     std::vector<ConfigIssue>* issues) {
-  ParameterReader r(p, pointer, issues);
-  FlexuralOptions o;
-  o.specimen = ReadGeogridSpecimen(r);
-  o.hexagons = r.Integer("hexagons", o.hexagons, 1, 50);
-  o.edge_steps = r.Integer("edge_steps", o.edge_steps, 0, 100);
-  o.edge_step = r.Positive("edge_step", o.edge_step, 2.0);
-  const std::string settling = r.String("settling", "kinetic");
-  if (settling != "kinetic" && settling != "local") {
-    r.Issue("settling", nlohmann::json(settling).dump(), "must be \"kinetic\" or \"local\"");
-  }
-  o.kinetic = settling != "local";
-  o.local_damping = r.Number("local_damping", o.kinetic ? 0.0 : 0.7, 0.0, 0.99);
-  o.kinetic_tolerance = r.Positive("kinetic_tolerance", o.kinetic_tolerance, 1.0);
-  o.max_steps_per_stage = r.Integer("max_steps_per_stage", 3'000'000, 100, 2'000'000'000);
-  o.mass_scale = r.Positive("mass_scale", o.mass_scale, 1e12);
-  o.time_step_safety = ReadTimeStepFraction(r, "time_step_safety", o.time_step_safety);
-  o.gravity = r.Positive("gravity", o.gravity, 1e6);
-  o.threads = r.Integer("threads", o.threads, 0, 1024);
-  if (o.edge_steps * o.edge_step >= 2.0) {
-    r.Issue("edge_steps", std::to_string(o.edge_steps),
-            fmt::format("edge_steps × edge_step = {} must be below 2 rib lengths: the edge would "
-                        "leave the first hexagon and free the whole strip",
-                        o.edge_steps * o.edge_step));
-  }
-  // The tip junction is at x = (2k − 1)·a, the last edge at a·(1 − edge_steps·edge_step).
-  if (2.0 * o.hexagons - 2.0 + o.edge_steps * o.edge_step < kMinOverhang) {
-    r.Issue("edge_steps", std::to_string(o.edge_steps),
-            fmt::format("with hexagons = 1 the first stage has no overhang: edge_steps × "
-                        "edge_step must be at least {} so that a stage overhangs",
-                        kMinOverhang));
-  }
-  r.RejectUnknownKeys();
-  return o;
-}
+// local_damping's default: none with kinetic damping, PFC's 0.7 with local damping alone.
+constexpr double kDefaultKineticDamping = 0.0;
+constexpr double kDefaultLocalDamping = 0.7;
 
 // The strip and what every stage measures on it.
 struct Strip {
@@ -174,7 +127,7 @@ EdgeStage RunStage(const FlexuralOptions& o, const Strip& strip, double edge_x) 
 
   WorldOptions wo;
   wo.gravity = {0.0, 0.0, -o.gravity};
-  wo.local_damping = o.local_damping;
+  wo.local_damping = *o.local_damping;
   wo.mass_scale = o.mass_scale;
   wo.time_step_safety = o.time_step_safety;
   wo.threads = o.threads;
@@ -261,21 +214,69 @@ constexpr double kSecondsPerSphereStep = 1.6e-7;
 
 }  // namespace
 
-std::vector<ConfigIssue> FlexuralTest::Check(const nlohmann::json& parameters,
-                                             const std::string& pointer) const {
-  std::vector<ConfigIssue> issues;
-  Read(parameters, pointer, &issues);
-  return issues;
+const OptionSet<FlexuralOptions>& FlexuralOptionSet() {
+  using O = FlexuralOptions;
+  static const OptionSet<O> set =
+      OptionSet<O>("cantilever flexural rigidity of a geogrid strip (ASTM D1388 / D7748, thesis "
+                   "§4.4.4)")
+          .Include(&O::geogrid, GeogridOptionSet())
+          .Integer("hexagons", &O::hexagons, "", 4, 1, 50,
+                   "strip length in hexagons (4, the thesis's)")
+          .Integer("edge_steps", &O::edge_steps, "", 2, 0, 100,
+                   "further stages after the first, the edge receding each time")
+          .Number("edge_step", &O::edge_step, "rib lengths", 0.5, OptionRange::OpenClosed(0, 2),
+                  "how far the edge recedes per stage (edge_steps × edge_step < 2)")
+          .String("settling", &O::settling, "kinetic", {"kinetic", "local"},
+                  "how each stage settles: kinetic damping or local damping alone")
+          .OptionalNumber("local_damping", &O::local_damping, "1",
+                          FormatNumber(kDefaultKineticDamping) + " with kinetic settling, " +
+                              FormatNumber(kDefaultLocalDamping) + " with local",
+                          OptionRange::Closed(0, 0.99), "PFC local damping α while settling")
+          .Number("kinetic_tolerance", &O::kinetic_tolerance, "1", 1e-5,
+                  OptionRange::OpenClosed(0, 1), "settled when KE ≤ this × gravity work")
+          .Integer("max_steps_per_stage", &O::max_steps_per_stage, "", 3'000'000, 100,
+                   2'000'000'000, "step limit of one stage (then converged = 0)")
+          .Number("mass_scale", &O::mass_scale, "1", 1.0, OptionRange::OpenClosed(0, 1e12),
+                  "inertia multiplier, weight unchanged")
+          .Number("time_step_safety", &O::time_step_safety, "1", 0.8,
+                  OptionRange::OpenClosed(0, 1), "fraction of the critical time step")
+          .Number("gravity", &O::gravity, "m/s^2", 9.81, OptionRange::OpenClosed(0, 1e6),
+                  "magnitude of gravity")
+          .Integer("threads", &O::threads, "", 1, 0, 1024,
+                   "OpenMP threads of the run (1: ~1,500 spheres)")
+          .Rule([](const O& o, const std::string& pointer, std::vector<ConfigIssue>* issues) {
+            CheckTimeStepFraction(o.time_step_safety, pointer + "/time_step_safety", issues);
+            if (o.edge_steps * o.edge_step >= 2.0) {
+              issues->push_back(
+                  {pointer + "/edge_steps", std::to_string(o.edge_steps),
+                   fmt::format("edge_steps × edge_step = {} must be below 2 rib lengths: the "
+                               "edge would leave the first hexagon and free the whole strip",
+                               o.edge_steps * o.edge_step)});
+            }
+            // The tip junction is at x = (2k − 1)·a, the last edge at a·(1 − edge_steps·edge_step).
+            if (2.0 * o.hexagons - 2.0 + o.edge_steps * o.edge_step < kMinOverhang) {
+              issues->push_back(
+                  {pointer + "/edge_steps", std::to_string(o.edge_steps),
+                   fmt::format("with hexagons = 1 the first stage has no overhang: edge_steps × "
+                               "edge_step must be at least {} so that a stage overhangs",
+                               kMinOverhang)});
+            }
+          });
+  return set;
+}
+
+void FlexuralTest::Resolve(FlexuralOptions& o) const {
+  o.specimen = MakeGeogridSpecimen(o.geogrid);
+  ResolveGeogridOptions(o.geogrid);
+  o.kinetic = o.settling != "local";
+  if (!o.local_damping) o.local_damping = o.kinetic ? kDefaultKineticDamping : kDefaultLocalDamping;
 }
 
 std::vector<std::string> FlexuralTest::Estimates() const {
   return {"estimated_steps", "estimated_cost"};
 }
 
-std::map<std::string, double> FlexuralTest::Estimate(const nlohmann::json& parameters) const {
-  std::vector<ConfigIssue> issues;
-  const FlexuralOptions o = Read(parameters, "", &issues);
-  if (!issues.empty()) return {};  // an invalid point has no estimate (Check() says why)
+std::map<std::string, double> FlexuralTest::EstimateWith(const FlexuralOptions& o) const {
   try {
     const Strip strip = MakeStrip(o);
     const double steps =
@@ -289,35 +290,40 @@ std::map<std::string, double> FlexuralTest::Estimate(const nlohmann::json& param
   }
 }
 
-std::vector<std::string> FlexuralTest::Metrics() const {
-  return {"overhang_length",
-          "bending_length",
-          "flexural_rigidity",
-          "flexural_rigidity_mgcm",
-          "bending_length_peirce",
-          "flexural_rigidity_peirce",
-          "flexural_rigidity_peirce_mgcm",
-          "bending_length_spread",
-          "mass_per_area",
-          "tip_angle_deg",
-          "exceeds_at_min_overhang",
-          "short_at_max_overhang",
-          "converged",
-          "min_overhang",
-          "max_overhang",
-          "model_lattice_flexural_rigidity",
-          "reference_rib_bending_stiffness",
-          "reference_flexural_rigidity",
-          "radius_multiplier",
-          "bond_normal_stiffness",
-          "broken_bonds",
-          "sphere_count",
-          "steps"};
+std::vector<MetricInfo> FlexuralTest::MetricInfos() const {
+  return {{"overhang_length", "m", "overhang of the reading (41.5° line or the last stage)"},
+          {"bending_length", "m", "c = overhang / 2 at the line (ASTM D1388)"},
+          {"flexural_rigidity", "N·m", "G = W·g·c³"},
+          {"flexural_rigidity_mgcm", "mg·cm", "G in the standards' unit"},
+          {"bending_length_peirce", "m", "Peirce's c from the tip angle"},
+          {"flexural_rigidity_peirce", "N·m", "G from Peirce's c"},
+          {"flexural_rigidity_peirce_mgcm", "mg·cm", "G from Peirce's c, standards' unit"},
+          {"bending_length_spread", "1", "spread of Peirce's c over the stages"},
+          {"mass_per_area", "kg/m^2", "W of the strip"},
+          {"tip_angle_deg", "deg", "tip angle of the last stage"},
+          {"exceeds_at_min_overhang", "", "1 when the shortest overhang is beyond the line"},
+          {"short_at_max_overhang", "", "1 when the longest overhang is short of the line"},
+          {"converged", "", "1 when every stage settled"},
+          {"min_overhang", "m", "shortest stage overhang"},
+          {"max_overhang", "m", "longest stage overhang"},
+          {"model_lattice_flexural_rigidity", "N·m", "beam-theory prediction for the bonds"},
+          {"reference_rib_bending_stiffness", "N·m^2", "E·I_x of the physical rib"},
+          {"reference_flexural_rigidity", "N·m", "lattice rigidity of the physical rib"},
+          {"radius_multiplier", "1", "λ used"},
+          {"bond_normal_stiffness", "Pa/m", "k̄n used"},
+          {"broken_bonds", "", "most bonds broken in any stage"},
+          {"sphere_count", "", "spheres of the strip"},
+          {"steps", "", "steps of all stages"}};
 }
 
-TestOutcome FlexuralTest::Run(const nlohmann::json& parameters, std::uint64_t) const {
+std::vector<std::string> FlexuralTest::Metrics() const {
+  std::vector<std::string> names;
+  for (const MetricInfo& m : MetricInfos()) names.push_back(m.name);
+  return names;
+}
+
+TestOutcome FlexuralTest::RunWith(const FlexuralOptions& o, std::uint64_t) const {
   TestOutcome out;
-  const FlexuralOptions o = Read(parameters, "", nullptr);
   const GeogridSpecimen& s = o.specimen;
   const double a = s.product.rib_length;
   Strip strip;

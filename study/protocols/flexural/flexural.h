@@ -55,21 +55,10 @@
 //
 // W is the strip's own mass over its area (its lattice triangles, (8k − 2)·√3/4·a²).
 //
-// Parameters: the GeogridSpecimen keys (geogrid_specimen.h: product, radius_multiplier,
-// bond_normal_stiffness, ...) and
-//   hexagons             strip length in hexagons, ≥ 1 (default 4, the thesis's)
-//   edge_steps           further stages after the first, edge receding each time (default 2)
-//   edge_step            how far the edge recedes per stage [rib lengths] (default 0.5);
-//                        edge_steps·edge_step < 2 keeps part of the first hexagon clamped
-//   settling             "kinetic" (default) or "local"
-//   local_damping        PFC local damping α while settling (default 0 for kinetic, 0.7 local)
-//   kinetic_tolerance    settled when KE ≤ this × gravity work (default 1e-5)
-//   max_steps_per_stage  (default 3,000,000)
-//   mass_scale           inertia multiplier, weight unchanged (default 1)
-//   time_step_safety     fraction of the critical time step (default 0.8, stable here with
-//                        either settling; the engine's own default is 0.2)
-//   gravity              magnitude [m/s²] (default 9.81)
-//   threads              OpenMP threads of the run (default 1: ~1,500 spheres)
+// Options: `interlock describe flexural_rigidity` (FlexuralOptionSet() in flexural.cc): the
+// geogrid options (geogrid_specimen.h) and the strip's (hexagons, the edge's stages, settling,
+// damping, tolerance, step limits, mass scale, time-step fraction — 0.8, stable here with either
+// settling; the engine's own default is 0.2 —, gravity, threads).
 // Metrics: overhang_length [m], bending_length [m], flexural_rigidity [N·m],
 // flexural_rigidity_mgcm [mg·cm], bending_length_peirce [m], flexural_rigidity_peirce [N·m],
 // flexural_rigidity_peirce_mgcm, bending_length_spread [-], mass_per_area [kg/m²], tip_angle_deg
@@ -96,7 +85,10 @@
 // estimated_cost [s] (steps × spheres × 1.6e-7 s, measured on the build machine).
 #pragma once
 
-#include "study/virtual_test/virtual_test.h"
+#include <optional>
+
+#include "study/protocols/shared/geogrid_specimen.h"
+#include "study/virtual_test/typed_virtual_test.h"
 
 namespace interlock {
 
@@ -126,15 +118,37 @@ double LatticeFlexuralRigidity(double rib_length, double bending_stiffness,
 // rectangular section), sides w and t in any order [m] → J [m⁴].
 double RectangularTorsionConstant(double width, double thickness);
 
-class FlexuralTest : public VirtualTest {
+// Defaults: FlexuralOptionSet().
+struct FlexuralOptions {
+  GeogridOptions geogrid;  // the keys beside the strip's own
+  int hexagons;
+  int edge_steps;
+  double edge_step;  // [rib lengths]
+  std::string settling;  // "kinetic" or "local"
+  std::optional<double> local_damping;  // computed: depends on settling
+  double kinetic_tolerance;
+  int max_steps_per_stage;
+  double mass_scale;
+  double time_step_safety;
+  double gravity;
+  int threads;
+  // Derived by Resolve().
+  GeogridSpecimen specimen;
+  bool kinetic = true;
+};
+
+const OptionSet<FlexuralOptions>& FlexuralOptionSet();
+
+class FlexuralTest : public TypedVirtualTest<FlexuralOptions> {
  public:
   std::string name() const override { return "flexural_rigidity"; }
-  std::vector<ConfigIssue> Check(const nlohmann::json& parameters,
-                                 const std::string& pointer) const override;
   std::vector<std::string> Metrics() const override;
-  TestOutcome Run(const nlohmann::json& parameters, std::uint64_t seed) const override;
+  std::vector<MetricInfo> MetricInfos() const override;
   std::vector<std::string> Estimates() const override;
-  std::map<std::string, double> Estimate(const nlohmann::json& parameters) const override;
+  const OptionSet<FlexuralOptions>& Declaration() const override { return FlexuralOptionSet(); }
+  void Resolve(FlexuralOptions& options) const override;
+  TestOutcome RunWith(const FlexuralOptions& options, std::uint64_t seed) const override;
+  std::map<std::string, double> EstimateWith(const FlexuralOptions& options) const override;
 };
 
 }  // namespace interlock
