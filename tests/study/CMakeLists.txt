@@ -89,6 +89,11 @@ target_link_libraries(virtual_test_tests PRIVATE interlock_virtual_test GTest::g
 gtest_discover_tests(virtual_test_tests DISCOVERY_TIMEOUT 60)
 
 # --- The virtual test protocols (study/protocols/) ---
+# analytic_tests: the analytic test's options (study/protocols/analytic/), milliseconds.
+add_executable(analytic_tests protocols/analytic/analytic_test.cc)
+target_link_libraries(analytic_tests PRIVATE interlock_study GTest::gtest_main)
+gtest_discover_tests(analytic_tests DISCOVERY_TIMEOUT 60)
+
 # cyclic_tests: the cyclic plate test's parts — layer measurements, parameter checks (seconds) —
 # and, under the `long` label, a whole small specimen prepared and loaded.
 add_executable(cyclic_tests
