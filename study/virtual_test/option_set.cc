@@ -59,6 +59,19 @@ std::string OptionRange::ShortText() const {
 
 std::string OptionRange::Text() const { return "must be " + ShortText(); }
 
+bool IsIndexedKey(const std::string& key, const std::string& prefix, std::size_t* index) {
+  if (prefix.empty() || key.size() <= prefix.size() || key.compare(0, prefix.size(), prefix) != 0) {
+    return false;
+  }
+  const std::string digits = key.substr(prefix.size());
+  if (digits.size() > 6 || digits.find_first_not_of("0123456789") != std::string::npos ||
+      (digits.size() > 1 && digits[0] == '0')) {
+    return false;
+  }
+  *index = std::stoul(digits);
+  return true;
+}
+
 // ---- Field readers ----
 
 namespace option_detail {
@@ -146,7 +159,9 @@ bool ReadString(const nlohmann::json& value, const std::string& pointer,
                 const std::vector<std::string>& choices, std::string* out,
                 std::vector<ConfigIssue>* issues) {
   std::string list;  // ["a", "b"]
-  for (const std::string& c : choices) list += (list.empty() ? "" : ", ") + nlohmann::json(c).dump();
+  for (const std::string& c : choices) {
+    list += (list.empty() ? "" : ", ") + nlohmann::json(c).dump();
+  }
   if (!value.is_string()) {
     AddIssue(issues, pointer, value,
              choices.empty() ? "must be a string" : "must be one of [" + list + "]");
@@ -180,6 +195,33 @@ bool ReadNumberList(const nlohmann::json& value, const std::string& pointer,
   }
   if (ok) *out = std::move(list);
   return ok;
+}
+
+bool ReadIndexedNumbers(const nlohmann::json& parameters, const std::string& pointer,
+                        const std::string& prefix, const OptionRange& range,
+                        std::vector<double>* out, std::vector<ConfigIssue>* issues) {
+  std::map<std::size_t, double> found;
+  bool ok = true;
+  for (const auto& [key, value] : parameters.items()) {
+    std::size_t index = 0;
+    if (!IsIndexedKey(key, prefix, &index)) continue;
+    double x = 0.0;
+    if (ReadNumber(value, pointer + "/" + key, range, &x, issues)) found[index] = x;
+    else ok = false;
+  }
+  if (!ok) return false;
+  std::vector<double> list;
+  for (const auto& [index, x] : found) {
+    if (index != list.size()) {
+      AddIssue(issues, pointer + "/" + prefix + std::to_string(list.size()), nullptr,
+               "missing: the keys " + prefix + "0, " + prefix + "1, ... must start at " +
+                   prefix + "0 and have no gaps");
+      return false;
+    }
+    list.push_back(x);
+  }
+  *out = std::move(list);
+  return true;
 }
 
 nlohmann::json OptionSchema(const OptionInfo& info) {
@@ -260,6 +302,10 @@ const OptionInfo* OptionSetBase::Find(const std::string& pointer) const {
   }
   const std::string rest = end == std::string::npos ? "" : pointer.substr(end);
   for (const OptionInfo& i : infos_) {
+    std::size_t index = 0;
+    if (!i.index_prefix.empty() && rest.empty() && IsIndexedKey(token, i.index_prefix, &index)) {
+      return &i;
+    }
     if (i.name != token) continue;
     if (rest.empty()) return &i;
     if (i.type == OptionType::kObject && i.nested) return i.nested->Find(rest);
@@ -275,11 +321,22 @@ const OptionInfo* OptionSetBase::Find(const std::string& pointer) const {
 
 nlohmann::json OptionSetBase::JsonSchema() const {
   nlohmann::json properties = nlohmann::json::object();
-  for (const OptionInfo& i : infos_) properties[i.name] = option_detail::OptionSchema(i);
-  return {{"type", "object"},
-          {"description", description_},
-          {"properties", properties},
-          {"additionalProperties", false}};
+  nlohmann::json patterns = nlohmann::json::object();
+  for (const OptionInfo& i : infos_) {
+    if (i.index_prefix.empty()) {
+      properties[i.name] = option_detail::OptionSchema(i);
+    } else {
+      nlohmann::json s = option_detail::OptionSchema(i);
+      s["type"] = "number";  // each key is one number
+      patterns["^" + i.index_prefix + "(0|[1-9][0-9]*)$"] = s;
+    }
+  }
+  nlohmann::json schema = {{"type", "object"},
+                           {"description", description_},
+                           {"properties", properties},
+                           {"additionalProperties", false}};
+  if (!patterns.empty()) schema["patternProperties"] = patterns;
+  return schema;
 }
 
 namespace {

@@ -4,7 +4,8 @@
 // Options: `interlock describe analytic` (AnalyticOptionSet() in analytic.cc): the function, the
 // point ("x": [...], or the keys x0, x1, ..., one design variable each), noise_std and delay_s,
 // which makes each run last that long (a stand-in for a DEM run in tests of interruption and
-// resume). Metric "value" = f(x) + noise_std·z(seed), z standard normal drawn from the seed alone, so that replicate k carries the same noise at every design point
+// resume). Metric "value" = f(x) + noise_std·z(seed), z standard normal drawn from the seed
+// alone, so that replicate k carries the same noise at every design point
 // (common random numbers). Also "x_norm" (|x|), for constraints. Estimate (before running):
 // "x_norm_estimate", the same |x|, for pre-run constraints (the way a particle budget works),
 // and "estimated_cost", the run's delay_s (what orders a batch's runs, longest first).

@@ -30,56 +30,17 @@
 // motion of a pour in time by sqrt(scale) and the critical time step by the same factor, so a
 // pour takes the same number of steps at any scale.
 //
-// Parameters (SI units; defaults in brackets):
-//   template          built-in name ("peralta-5"; "sphere", "peralta-3" … "peralta-11",
-//                     "peralta-round-3" … "peralta-round-11", …) or
-//                     an inline template object {"name", "pebbles": [{"position", "radius"}]}
-//   particle_size     size the template is scaled to [m] (0.04: the thesis's coarse aggregate
-//                     is 30–42 mm; the time step grows with the size at a given overlap)
-//   size_measure      "largest_dimension" (the longest caliper diameter) or
-//                     "volume_equivalent" ("largest_dimension")
-//   mass_rule         "union" (overlaps counted once) or "sum_of_pebbles" (PFC) ("union")
-//   count             clumps poured (800: one to two minutes on one core for peralta-5, a heap
-//                     about 3 particle sizes high). The angle rises with the heap: spheres
-//                     level off by 2000 (22.5°, 25.3°, 25.8° at 1000, 2000, 4000), elongated
-//                     clumps still rise at 4000 (peralta-3: 28.9°, 33.6°, 36.4°): measure with
-//                     2000 or more and compare heaps of one size (docs/repose-test-log.md)
-//   density           [kg/m³] (2650)
-//   friction          clump–clump friction coefficient (0.7, the thesis's)
-//   floor_friction    clump–floor friction (fixed spheres and the plane beneath) (= friction)
-//   wall_friction     friction of the four side walls (0.3)
-//   normal_stiffness  kn of every contact [N/m] (2e5: a 40 mm clump landing at 3.4 m/s
-//                     overlaps about a quarter of its smallest pebble's radius at the peak;
-//                     under the heap's weight, overlaps are below 0.1% of a particle size)
-//   shear_stiffness   ks [N/m] (kn / 2)
-//   normal_damping    fraction of critical damping (0.3)
-//   shear_damping     fraction of critical damping (0)
-//   rolling_friction  μr of grain–grain and grain–floor contacts (0: none; engine
-//                     rolling_resistance.h, kr = ks·R̄²): spheres with rolling resistance
-//                     against the angular clumps, to calibrate the cyclic test's
-//                     aggregate.rolling_friction from the stones' shape
-//   hopper_height     outlet height above the floor spheres' tops [m] (0.6, the thesis's)
-//   outlet_diameter   [m] (3.15 bounding diameters: 5 clumps per column layer)
-//   pour_rate         clumps per second leaving the outlet (200: the column descends, and
-//                     the clumps leave the outlet, at 1.8 m/s for 40 mm clumps)
-//   floor_sphere_diameter  [m] (particle_size: a sphere resting in a pocket of the layer must
-//                     climb 0.37 of its radius to roll out of it; half that size gives 0.12)
-//   floor_half_width  half side of the square floor and its walls [m] (auto: 1.5 × the base
-//                     radius of a 20° cone of the poured volume at solid fraction 0.55, plus two
-//                     particle sizes)
-//   settle_energy     (1e-4: an rms speed of about 9 mm/s for 40 mm clumps)
-//   settle_check      [s] (0.02)
-//   max_settle_time   [s] after the last clump landed (2.0)
-//   time_step_safety  fraction of the clump's own critical time step (0.3): translation
-//                     sqrt(m/k), rotation about each principal axis sqrt(I/(k·l²)), l the
-//                     farthest pebble surface from that axis, k = max(kn, ks) — for a sphere
-//                     0.19 sqrt(m/kn), about what the engine's default gives; never above the
-//                     engine's pebble-by-pebble limit (sqrt(m_pebble/k), which treats every
-//                     pebble as a free sphere and is several times too strict for a clump)
-//   skin              Verlet skin [m] (0: the engine's 0.2 × mean pebble radius)
-//   sectors, bin_width, fit_lower, fit_upper, min_height  the surface fit
-//                     (heap_surface.h): 8, particle_size / 4, 0.2, 0.8, particle_size
-//   threads           OpenMP threads (1); results are the same for a given seed and count
+// Options: `interlock describe angle_of_repose` (ReposeOptionSet() in repose.cc): the template (a
+// built-in name, "peralta-5" by default, or an inline object {"name", "pebbles": [{"position",
+// "radius"}]}), its size and how it is measured, the mass rule, the count (the angle rises with
+// the heap: spheres level off by 2000 clumps, elongated clumps still rise at 4000 — measure with
+// 2000 or more and compare heaps of one size, docs/repose-test-log.md), density, frictions
+// (rolling_friction to calibrate the cyclic test's aggregate.rolling_friction from the stones'
+// shape), contact stiffness and damping, the hopper, the floor, the settling criterion, the
+// time-step fraction (of the clump's own critical step: translation sqrt(m/k), rotation about
+// each principal axis sqrt(I/(k·l²)); never above the engine's pebble-by-pebble limit), the
+// Verlet skin, the surface fit (heap_surface.h) and threads (results are the same for a given
+// seed and count).
 // The seed draws the clumps' orientations and their places in the column.
 //
 // Metrics: angle_of_repose_deg (mean over sectors), angle_std_deg (spread across sectors),
@@ -110,19 +71,78 @@
 // spheres) × 2e-7 s, measured on the build machine: 101 s estimated, 105 s run, defaults).
 #pragma once
 
-#include "study/virtual_test/virtual_test.h"
+#include <optional>
+
+#include "engine/clumps.h"
+#include "study/lab/clumps/clump_scene.h"
+#include "study/lab/clumps/clump_template.h"
+#include "study/lab/metrics/heap_surface.h"
+#include "study/virtual_test/typed_virtual_test.h"
 
 namespace interlock {
 
-class ReposeTest : public VirtualTest {
+// Defaults: ReposeOptionSet(). The `_given` fields are the options whose defaults follow from
+// others (null until Resolve() fills them in); the run reads the derived fields below.
+struct ReposeOptions {
+  nlohmann::json template_json;  // "template": a built-in name or an inline object
+  double particle_size;
+  std::string size_measure_name;
+  std::string mass_rule_name;
+  int count;
+  double density;
+  double friction;
+  std::optional<double> floor_friction_given;
+  double wall_friction;
+  double normal_stiffness;
+  std::optional<double> shear_stiffness_given;
+  double normal_damping;
+  double shear_damping;
+  double rolling_friction;  // μr of grain–grain and grain–floor contacts
+  double hopper_height;
+  std::optional<double> outlet_diameter_given;
+  double pour_rate;
+  std::optional<double> floor_sphere_diameter_given;
+  std::optional<double> floor_half_width_given;
+  double settle_energy;
+  double settle_check;
+  double max_settle_time;
+  double time_step_safety;
+  double skin;
+  int sectors;
+  std::optional<double> bin_width_given;
+  double fit_lower;
+  double fit_upper;
+  std::optional<double> min_height_given;
+  int threads;
+  // Derived by Resolve().
+  clumps::ClumpTemplate shape;  // scaled to particle_size
+  clumps::SizeMeasure size_measure = clumps::SizeMeasure::kLargestDimension;
+  ClumpMassRule mass_rule = ClumpMassRule::kUnion;
+  double floor_friction = 0.0;
+  double shear_stiffness = 0.0;
+  double outlet_diameter = 0.0;
+  double floor_sphere_diameter = 0.0;
+  double floor_half_width = 0.0;
+  HeapFitOptions fit;
+  BoundingSphere bounding;
+  double cell = 0.0;  // column lattice cell [m]
+};
+
+const OptionSet<ReposeOptions>& ReposeOptionSet();
+
+class ReposeTest : public TypedVirtualTest<ReposeOptions> {
  public:
   std::string name() const override { return "angle_of_repose"; }
-  std::vector<ConfigIssue> Check(const nlohmann::json& parameters,
-                                 const std::string& pointer) const override;
   std::vector<std::string> Metrics() const override;
-  TestOutcome Run(const nlohmann::json& parameters, std::uint64_t seed) const override;
+  std::vector<MetricInfo> MetricInfos() const override;
   std::vector<std::string> Estimates() const override;
-  std::map<std::string, double> Estimate(const nlohmann::json& parameters) const override;
+  const OptionSet<ReposeOptions>& Declaration() const override { return ReposeOptionSet(); }
+  void Resolve(ReposeOptions& options) const override;
+  std::vector<ConfigIssue> CheckWith(const ReposeOptions& options,
+                                     const nlohmann::json& parameters,
+                                     const std::string& pointer) const override;
+  TestOutcome RunWith(const ReposeOptions& options, std::uint64_t seed) const override;
+  std::map<std::string, double> EstimateWith(const ReposeOptions& options) const override;
 };
 
 }  // namespace interlock

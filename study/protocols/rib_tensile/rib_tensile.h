@@ -12,8 +12,8 @@
 // Options: `interlock describe rib_tensile` (RibTensileOptionSet() in rib_tensile.cc): the
 // geogrid options (geogrid_specimen.h) and the pull's own (grip speed, the strain the stiffness
 // is read at, where the pull stops, gauge length, damping, samples of the curve).
-// Metrics (units: MetricInfos()): stiffness [N/m] (at stiffness_strain), force_at_stiffness_strain [N], peak_force [N],
-// strain_at_peak, broken_bonds, force_spread (max−min bond force over mean at the stiffness
+// Metrics (units: MetricInfos()): stiffness [N/m] (at stiffness_strain),
+// force_at_stiffness_strain [N], peak_force [N], strain_at_peak, broken_bonds, force_spread (max−min bond force over mean at the stiffness
 // strain: near 0 when the pull is quasi-static), bond_normal_stiffness, bond_shear_stiffness
 // [Pa/m], radius_multiplier, sphere_count, steps, time_step [s].
 // Series: force_vs_extension (extension [m], force [N]).

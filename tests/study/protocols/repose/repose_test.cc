@@ -373,3 +373,34 @@ TEST(ReposeRun, AFailedRunIsReportedNotThrown) {
 
 }  // namespace
 }  // namespace interlock
+
+namespace interlock {
+namespace {
+
+TEST(ReposeOptions, AnInvalidValueFailsTheRunBeforeAnyPour) {
+  const TestOutcome out = ReposeTest().Run({{"count", -3}, {"friction", 200}}, 1);
+  EXPECT_EQ(out.status, EvaluationStatus::kFailed);
+  EXPECT_EQ(out.message.rfind(kBadInputPrefix, 0), 0u) << out.message;
+  EXPECT_NE(out.message.find("/test/parameters/count = -3"), std::string::npos) << out.message;
+  EXPECT_NE(out.message.find("/test/parameters/friction = 200"), std::string::npos)
+      << out.message;
+}
+
+TEST(ReposeOptions, ResolvedParametersFillTheComputedDefaults) {
+  const ReposeTest test;
+  const nlohmann::json r = test.ResolvedParameters({{"normal_stiffness", 4e5}, {"friction", 0.5}});
+  EXPECT_EQ(r.at("template"), "peralta-5");
+  EXPECT_EQ(r.at("shear_stiffness"), 2e5);
+  EXPECT_EQ(r.at("floor_friction"), 0.5);
+  EXPECT_EQ(r.at("floor_sphere_diameter"), 0.04);
+  EXPECT_EQ(r.at("bin_width"), 0.01);
+  EXPECT_TRUE(r.at("outlet_diameter").is_number());
+  EXPECT_TRUE(r.at("floor_half_width").is_number());
+  // Read back, the resolved options give the same estimate (the same run).
+  EXPECT_EQ(test.Estimate(r), test.Estimate({{"normal_stiffness", 4e5}, {"friction", 0.5}}));
+  EXPECT_EQ(test.option_set()->Find("/normal_stiffness")->unit, "N/m");
+  EXPECT_EQ(test.MetricInfos().size(), test.Metrics().size());
+}
+
+}  // namespace
+}  // namespace interlock

@@ -28,7 +28,8 @@ TEST(GeogridOptions, DefaultsAreTheProductsOwn) {
   EXPECT_EQ(s.product.name, "TX190L");
   EXPECT_EQ(s.product.radius_multiplier, tx190l.radius_multiplier);
   EXPECT_EQ(s.product.spheres_per_rib, tx190l.spheres_per_rib);
-  const BondProperties estimate = geogrid::BondPropertiesFor(tx190l, geogrid::DeriveMicromechanics(tx190l));
+  const BondProperties estimate =
+      geogrid::BondPropertiesFor(tx190l, geogrid::DeriveMicromechanics(tx190l));
   EXPECT_EQ(s.bond.normal_stiffness, estimate.normal_stiffness);
   EXPECT_EQ(s.bond.tensile_strength, estimate.tensile_strength);
   EXPECT_EQ(s.bond.bending_yield_stress, estimate.tensile_strength);
@@ -40,7 +41,8 @@ TEST(GeogridOptions, OverridesAndTheirIssues) {
                                         {"bond_normal_stiffness_factor", 2},
                                         {"bond_bending_yield_stress", 0}});
   EXPECT_EQ(s.bond.radius_multiplier, 5.0);
-  EXPECT_EQ(s.bond.normal_stiffness, 2.0 * SpecimenOf({{"radius_multiplier", 5}}).bond.normal_stiffness);
+  EXPECT_EQ(s.bond.normal_stiffness,
+            2.0 * SpecimenOf({{"radius_multiplier", 5}}).bond.normal_stiffness);
   EXPECT_EQ(s.bond.bending_yield_stress, std::numeric_limits<double>::infinity());
   const auto lambda = Issues({{"radius_multiplier", -3}});
   ASSERT_EQ(lambda.size(), 1u);
