@@ -294,6 +294,36 @@ TEST(OptionSet, OptionalInteger) {
   EXPECT_EQ(set.JsonSchema().at("properties").at("n").at("maximum"), 10);
 }
 
+struct Point {
+  std::vector<double> x;
+};
+
+TEST(OptionSet, IndexedNumbers) {
+  static const OptionSet<Point> set = OptionSet<Point>("point").IndexedNumbers(
+      "x", &Point::x, "m", OptionRange::Closed(-5, 5), "one coordinate per key");
+  Point p;
+  ASSERT_TRUE(set.Read({{"x1", 2}, {"x0", 1}, {"x2", 3}}, "", &p, nullptr));
+  EXPECT_EQ(p.x, (std::vector<double>{1, 2, 3}));
+  EXPECT_EQ(set.ToJson(p), nlohmann::json({{"x0", 1.0}, {"x1", 2.0}, {"x2", 3.0}}));
+  Point back;
+  ASSERT_TRUE(set.Read(set.ToJson(p), "", &back, nullptr));
+  EXPECT_EQ(back.x, p.x);
+  std::vector<ConfigIssue> issues;
+  EXPECT_FALSE(set.Read({{"x0", 1}, {"x2", 3}}, "/p", &p, &issues));
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].pointer, "/p/x1");
+  issues.clear();
+  EXPECT_FALSE(set.Read({{"x0", 9}, {"x01", 1}, {"y", 1}}, "/p", &p, &issues));
+  ASSERT_EQ(issues.size(), 3u);
+  EXPECT_EQ(issues[0].pointer, "/p/x01");
+  EXPECT_EQ(issues[0].rule, "unknown key (allowed: x0, x1, ...)");
+  EXPECT_EQ(issues[2].pointer, "/p/x0");
+  EXPECT_EQ(issues[2].rule, "must be in [-5, 5]");
+  EXPECT_NE(set.Find("/x7"), nullptr);
+  EXPECT_EQ(set.Find("/x07"), nullptr);
+  EXPECT_TRUE(set.JsonSchema().at("patternProperties").contains("^x(0|[1-9][0-9]*)$"));
+}
+
 struct Flat {
   double speed;
   Grid grid;
