@@ -388,15 +388,21 @@ std::string OptionSetBase::DescribeText() const {
   std::vector<Row> rows;
   rows.push_back({"option", "unit", "default", "allowed", "description"});
   CollectRows(*this, "", &rows);
+  // Columns in characters (UTF-8: "λ", "×" are one each), not bytes.
+  auto length = [](const std::string& s) {
+    std::size_t n = 0;
+    for (unsigned char c : s) n += (c & 0xC0) != 0x80;
+    return n;
+  };
   std::size_t w[4] = {0, 0, 0, 0};
   for (const Row& r : rows) {
-    w[0] = std::max(w[0], r.name.size());
-    w[1] = std::max(w[1], r.unit.size());
-    w[2] = std::max(w[2], r.default_text.size());
-    w[3] = std::max(w[3], r.allowed.size());
+    w[0] = std::max(w[0], length(r.name));
+    w[1] = std::max(w[1], length(r.unit));
+    w[2] = std::max(w[2], length(r.default_text));
+    w[3] = std::max(w[3], length(r.allowed));
   }
-  auto pad = [](const std::string& s, std::size_t width) {
-    return s + std::string(width > s.size() ? width - s.size() : 0, ' ');
+  auto pad = [&](const std::string& s, std::size_t width) {
+    return s + std::string(width > length(s) ? width - length(s) : 0, ' ');
   };
   std::ostringstream out;
   out << description_ << "\n";

@@ -15,7 +15,6 @@
 #include "study/lab/clumps/template_json.h"
 #include "study/lab/metrics/heap_surface.h"
 #include "study/lab/clumps/clump_scene.h"
-#include "study/virtual_test/parameter_reader.h"
 #include "study/virtual_test/run_validity.h"
 
 namespace interlock {
