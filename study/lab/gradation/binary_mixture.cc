@@ -10,9 +10,9 @@ namespace interlock::gradation {
 
 BinaryMixtureSpec ThesisBm50() {
   BinaryMixtureSpec s;
-  s.dmax_over_rib = 0.5;
-  s.size_ratio = 2.1;
-  s.fines_mass_fraction = 0.4;
+  s.dmax_over_rib = kThesisBm50DmaxOverRib;
+  s.size_ratio = kThesisSizeRatio;
+  s.fines_mass_fraction = kThesisFinesMassFraction;
   s.rib_length = 0.060;
   return s;
 }

@@ -28,10 +28,17 @@
 
 namespace interlock::gradation {
 
+// The thesis's mixture parameters (above): the one place they are written. The cyclic plate
+// test's declaration (study/protocols/cyclic_plate/cyclic_plate_options.cc) takes its defaults
+// from here.
+inline constexpr double kThesisBm50DmaxOverRib = 0.5;   // BM50: Dmax = 0.5 rib length [-]
+inline constexpr double kThesisSizeRatio = 2.1;         // PSR = Dmax / Dmin [-]
+inline constexpr double kThesisFinesMassFraction = 0.4;  // fines mass / total mass [-]
+
 struct BinaryMixtureSpec {
-  double dmax_over_rib = 0.5;        // coarse diameter / geogrid rib length [-] (BM50: 0.5)
-  double size_ratio = 2.1;           // Dmax / Dmin [-], >= 1 (thesis: 2.1)
-  double fines_mass_fraction = 0.4;  // mass of fine spheres / total mass [-], 0 .. 1
+  double dmax_over_rib = kThesisBm50DmaxOverRib;  // coarse diameter / rib length [-]
+  double size_ratio = kThesisSizeRatio;           // Dmax / Dmin [-], >= 1
+  double fines_mass_fraction = kThesisFinesMassFraction;  // fine mass / total mass [-], 0 .. 1
   double rib_length = 0.060;         // geogrid rib length [m] (TX190L: 60 mm)
 
   double CoarseDiameter() const { return dmax_over_rib * rib_length; }   // Dmax [m]

@@ -17,7 +17,6 @@
 #include "study/store/sha256.h"
 #include "study/protocols/cyclic_plate/cyclic_plate_options.h"
 #include "study/protocols/cyclic_plate/cyclic_plate_validity.h"
-#include "study/virtual_test/parameter_reader.h"
 
 namespace interlock {
 namespace {
@@ -29,17 +28,17 @@ namespace cy = interlock::cyclic;
 std::map<std::string, double> GiroudHanFigures(const CyclicPlateOptions& o) {
   namespace dm = design_methods;
   std::map<std::string, double> out;
-  const double h = o.specimen.layer_thickness;
-  for (const auto& [suffix, passes] : {std::pair{"", static_cast<double>(o.plate.cycles)},
+  const double h = o.layer_thickness;
+  for (const auto& [suffix, passes] : {std::pair{"", static_cast<double>(o.cycles)},
                                        std::pair{"_extrapolated", o.extrapolate_to}}) {
-    dm::GiroudHanInput in = o.giroud_han;
+    dm::GiroudHanInput in = GiroudHanInputOf(o);
     in.passes = passes;
     try {
       const dm::GiroudHanInput bare = dm::Unreinforced(in);
       const dm::GiroudHanInput grid = dm::WithGeogrid(in, in.aperture_stability_modulus);
       out[std::string("giroud_han_rut_unstabilized") + suffix] = dm::PredictedRut(bare, h);
       out[std::string("giroud_han_rut") + suffix] =
-          dm::PredictedRut(o.specimen.stabilized ? grid : bare, h);
+          dm::PredictedRut(o.stabilized ? grid : bare, h);
     } catch (const std::exception&) {
       // Outside the method's domain: no figure rather than a wrong one.
     }
@@ -80,12 +79,13 @@ struct CaseResult {
   std::vector<double> cycles, rut;
 };
 
-CaseResult RunCase(const CyclicPlateOptions& o, const cy::SpecimenSpec& spec, std::uint64_t seed,
+CaseResult RunCase(const CyclicPlateOptions& o, const cy::SpecimenSpec& spec,
+                   const cy::PlateTestOptions& plate_options, std::uint64_t seed,
                    const std::string& cache, const std::string& run_key) {
   std::function<void(const std::string&)> log;
   if (o.log_progress) log = [](const std::string& line) { fmt::print(stderr, "{}\n", line); };
   CaseResult c{cy::PrepareSpecimen(spec, seed, cache, log), {}, {}, {}};
-  cy::PlateTestOptions plate = o.plate;
+  cy::PlateTestOptions plate = plate_options;
   if (!plate.frame_cycles.empty() && !cache.empty()) {
     plate.frame_stem = cache + fmt::format("/frames-{}-seed{}-{}", run_key, seed,
                                            spec.stabilized ? "stabilized" : "unstabilized");
@@ -109,10 +109,10 @@ CaseResult RunCase(const CyclicPlateOptions& o, const cy::SpecimenSpec& spec, st
   // cyclic test stands".
   const double aggregate_scale = o.aggregate_loading_inertia_scale;
   if (aggregate_scale != 1.0) c.specimen.world.SetInertiaScale(cy::kAggregateGroup, aggregate_scale);
-  if ((o.loading_inertia_scale > 0.0 || aggregate_scale != 1.0) && c.specimen.geogrid_spheres > 0) {
+  const double loading_scale = o.geogrid_loading_inertia_scale;
+  if ((loading_scale > 0.0 || aggregate_scale != 1.0) && c.specimen.geogrid_spheres > 0) {
     const double geogrid_scale =
-        (o.loading_inertia_scale > 0.0 ? o.loading_inertia_scale : c.specimen.geogrid_inertia_scale) *
-        aggregate_scale;
+        (loading_scale > 0.0 ? loading_scale : c.specimen.geogrid_inertia_scale) * aggregate_scale;
     c.specimen.world.SetInertiaScale(cy::kGeogridGroup, geogrid_scale);
     c.specimen.geogrid_inertia_scale = geogrid_scale;
   }
@@ -156,26 +156,59 @@ CaseResult RunCase(const CyclicPlateOptions& o, const cy::SpecimenSpec& spec, st
 
 }  // namespace
 
-std::vector<ConfigIssue> CyclicPlateTest::Check(const nlohmann::json& parameters,
-                                                const std::string& pointer) const {
-  std::vector<ConfigIssue> issues;
-  ReadCyclicPlateOptions(parameters, pointer, &issues);
-  return issues;
+std::vector<MetricInfo> CyclicPlateTest::MetricInfos() const {
+  return {
+      {"rut", "m", "plate settlement below its first contact, at the last cycle run"},
+      {"cycles_run", "", "cycles completed"},
+      {"rut_power_a", "m", "a of the power-law fit rut = a·N^b"},
+      {"rut_power_b", "1", "b of the power-law fit"},
+      {"rut_power_r2", "1", "R² of the power-law fit"},
+      {"rut_power_extrapolated", "m", "power-law rut at N = extrapolate_to"},
+      {"rut_log_a", "m", "a of the fit rut = a + b·ln N"},
+      {"rut_log_b", "m", "b of the logarithmic fit"},
+      {"rut_log_r2", "1", "R² of the logarithmic fit"},
+      {"rut_log_extrapolated", "m", "logarithmic rut at N = extrapolate_to"},
+      {"rut_unstabilized", "m", "the twin's rut at its last cycle (twin only)"},
+      {"rut_unstabilized_power_extrapolated", "m", "the twin's power-law rut at extrapolate_to"},
+      {"rut_unstabilized_log_extrapolated", "m", "the twin's logarithmic rut at extrapolate_to"},
+      {"geogrid_benefit", "1", "1 − rut / rut_unstabilized (twin only)"},
+      {"geogrid_benefit_extrapolated", "1", "the same of the power-law ruts at extrapolate_to"},
+      {"plate_pressure", "Pa", "stop_force / plate area"},
+      {"peak_force_mean", "N", "mean over the cycles of the peak plate contact force"},
+      {"layer_porosity", "1", "porosity of the prepared layer at rest"},
+      {"layer_porosity_unstabilized", "1", "the twin's (twin only)"},
+      {"porosity_before_compaction", "1", "the layer's porosity before the final compaction"},
+      {"compaction_time", "s", "simulated time under the surcharge"},
+      {"porosity_lift_1", "1", "porosity of lift 1 in the prepared layer"},
+      {"porosity_lift_2", "1", "porosity of lift 2"},
+      {"porosity_lift_3", "1", "porosity of lift 3"},
+      {"porosity_lift_4", "1", "porosity of lift 4"},
+      {"surface_height", "m", "the prepared layer's surface"},
+      {"coarse_count", "", "coarse spheres (binary mixture)"},
+      {"fine_count", "", "fine spheres (binary mixture)"},
+      {"coarse_diameter", "m", "Dmax"},
+      {"fine_diameter", "m", "Dmin"},
+      {"geogrid_spheres", "", "spheres of the geogrid sheet"},
+      {"geogrid_inertia_scale", "1", "the geogrid's inertia scale while loading"},
+      {"time_step", "s", "the loading's time step"},
+      {"bond_max_tension", "N", "largest bond tension at the last cycle (geogrid only)"},
+      {"bond_max_compression", "N", "largest bond compression at the last cycle"},
+      {"broken_bonds", "", "broken geogrid bonds at the last cycle"},
+      {"particles_in_apertures", "", "aggregate spheres crossing the geogrid's mean plane"},
+      {"preparation_seconds", "s", "wall time of the preparation (both cases)"},
+      {"loading_seconds", "s", "wall time of the loading (both cases)"},
+      {"specimen_from_cache", "", "1 when the prepared specimen came from specimen_cache"},
+      {"giroud_han_rut", "m", "Giroud & Han's rut for this layer at N = cycles"},
+      {"giroud_han_rut_unstabilized", "m", "the same without the geogrid"},
+      {"giroud_han_rut_extrapolated", "m", "Giroud & Han's rut at N = extrapolate_to"},
+      {"giroud_han_rut_unstabilized_extrapolated", "m", "the same without the geogrid"},
+  };
 }
 
 std::vector<std::string> CyclicPlateTest::Metrics() const {
-  return {"rut", "cycles_run", "rut_power_a", "rut_power_b", "rut_power_r2",
-          "rut_power_extrapolated", "rut_log_a", "rut_log_b", "rut_log_r2",
-          "rut_log_extrapolated", "rut_unstabilized", "rut_unstabilized_power_extrapolated",
-          "rut_unstabilized_log_extrapolated", "geogrid_benefit", "geogrid_benefit_extrapolated",
-          "plate_pressure", "peak_force_mean", "layer_porosity", "layer_porosity_unstabilized",
-          "porosity_before_compaction", "compaction_time", "porosity_lift_1",
-          "porosity_lift_2", "porosity_lift_3", "porosity_lift_4", "surface_height",
-          "coarse_count", "fine_count", "coarse_diameter", "fine_diameter", "geogrid_spheres",
-          "geogrid_inertia_scale", "time_step", "bond_max_tension", "bond_max_compression",
-          "broken_bonds", "particles_in_apertures", "preparation_seconds", "loading_seconds",
-          "specimen_from_cache", "giroud_han_rut", "giroud_han_rut_unstabilized",
-          "giroud_han_rut_extrapolated", "giroud_han_rut_unstabilized_extrapolated"};
+  std::vector<std::string> names;
+  for (const MetricInfo& m : MetricInfos()) names.push_back(m.name);
+  return names;
 }
 
 std::vector<std::string> CyclicPlateTest::Estimates() const {
@@ -201,12 +234,10 @@ double SmallestDiameter(const cy::SpecimenSpec& s) {
 
 }  // namespace
 
-std::map<std::string, double> CyclicPlateTest::Estimate(const nlohmann::json& parameters) const {
-  std::vector<ConfigIssue> issues;
-  const CyclicPlateOptions o = ReadCyclicPlateOptions(parameters, "/test/parameters", &issues);
+std::map<std::string, double> CyclicPlateTest::EstimateWith(const CyclicPlateOptions& o) const {
   std::map<std::string, double> out = GiroudHanFigures(o);
-  const cy::SpecimenSpec& s = o.specimen;
   try {
+    const cy::SpecimenSpec s = SpecimenSpecOf(o);
     const gradation::LayerBox box{s.BoxX(), s.BoxY(), s.layer_thickness};
     if (s.sieve) {
       out["estimated_particles"] = gradation::ExpectedParticleCount(
@@ -240,37 +271,163 @@ std::map<std::string, double> CyclicPlateTest::Estimate(const nlohmann::json& pa
   return out;
 }
 
-std::string CyclicPlateTest::MetricUnavailable(const nlohmann::json& parameters,
-                                               const std::string& metric) const {
+std::string CyclicPlateTest::MetricUnavailableWith(const CyclicPlateOptions& o,
+                                                   const std::string& metric) const {
   const bool twin_metric = metric.rfind("rut_unstabilized", 0) == 0 ||
                            metric.rfind("geogrid_benefit", 0) == 0 ||
-                          metric == "layer_porosity_unstabilized";
+                           metric == "layer_porosity_unstabilized";
   const bool geogrid_metric = metric.rfind("bond_", 0) == 0 || metric == "broken_bonds" ||
                               metric == "particles_in_apertures";
-  // The test's own reading of its parameters (defaults included); issues are Check()'s to report.
-  std::vector<ConfigIssue> ignored;
-  const CyclicPlateOptions o = ReadCyclicPlateOptions(parameters, "/test/parameters", &ignored);
-  const bool stabilized = o.specimen.stabilized;
-  const bool twin = o.twin;
-  if (geogrid_metric && !stabilized) {
+  if (geogrid_metric && !o.stabilized) {
     return "'" + metric + "' is a geogrid figure, and this study fixes the geogrid off "
            "(stabilized: false)";
   }
-  if (twin_metric && !stabilized) {
+  if (twin_metric && !o.stabilized) {
     return "'" + metric + "' compares the case with the geogrid to its unstabilized twin, and "
            "this study fixes the geogrid off (stabilized: false): set stabilized: true and twin: "
            "true";
   }
-  if (twin_metric && !twin) {
+  if (twin_metric && !o.twin) {
     return "'" + metric + "' needs the unstabilized twin of each specimen: set twin: true in "
            "/test/parameters";
   }
   return "";
 }
 
-TestOutcome CyclicPlateTest::Run(const nlohmann::json& parameters, std::uint64_t seed) const {
+namespace {
+
+// The stabilized (or only) case's figures and series.
+void ReportMainCase(const CaseResult& main, const CyclicPlateOptions& o, TestOutcome& out) {
+  const cy::PreparedSpecimen& sp = main.specimen;
+  const cy::PlateTestResult& t = main.test;
+  out.metrics["cycles_run"] = static_cast<double>(t.cycles.size());
+  out.metrics["plate_pressure"] = t.pressure;
+  out.metrics["layer_porosity"] = sp.layer_porosity;
+  if (!sp.compaction_end.empty()) {  // recorded (specimens cached before this were not)
+    out.metrics["porosity_before_compaction"] = sp.porosity_before_compaction;
+    out.metrics["compaction_time"] = sp.compaction_time;
+  }
+  for (const cy::LiftRecord& l : sp.lifts) {
+    out.metrics[fmt::format("porosity_lift_{}", l.index)] = l.porosity;
+  }
+  out.metrics["surface_height"] = sp.surface_height;
+  out.metrics["coarse_count"] = static_cast<double>(sp.counts.coarse);
+  out.metrics["fine_count"] = static_cast<double>(sp.counts.fine);
+  out.metrics["coarse_diameter"] = sp.counts.coarse_diameter;
+  out.metrics["fine_diameter"] = sp.counts.fine_diameter;
+  out.metrics["geogrid_spheres"] = sp.geogrid_spheres;
+  out.metrics["geogrid_inertia_scale"] = sp.geogrid_inertia_scale;
+  out.metrics["time_step"] = sp.time_step;
+  out.metrics["preparation_seconds"] = sp.prepared_wall_seconds;
+  out.metrics["loading_seconds"] = t.wall_seconds;
+  out.metrics["specimen_from_cache"] = sp.from_cache ? 1.0 : 0.0;
+  for (const auto& [name, value] : GiroudHanFigures(o)) out.metrics[name] = value;
+  if (!t.cycles.empty()) {
+    const cy::CycleRecord& last = t.cycles.back();
+    out.metrics["rut"] = last.rut;
+    double peak = 0.0;
+    for (const cy::CycleRecord& r : t.cycles) peak += r.peak_force;
+    out.metrics["peak_force_mean"] = peak / static_cast<double>(t.cycles.size());
+    if (sp.geogrid_spheres > 0) {
+      out.metrics["bond_max_tension"] = last.bond_max_tension;
+      out.metrics["bond_max_compression"] = last.bond_max_compression;
+      out.metrics["broken_bonds"] = last.broken_bonds;
+      out.metrics["particles_in_apertures"] = last.particles_in_apertures;
+    }
+  }
+  ReportFits(main.cycles, main.rut, o, "rut", out);
+}
+
+void ReportMainSeries(const CaseResult& main, const CyclicPlateOptions& o, TestOutcome& out) {
+  const cy::PlateTestResult& t = main.test;
+  const bool grid = main.specimen.geogrid_spheres > 0;
+  TimeSeries rut = Series("rut_vs_cycle", "cycle", "rut [m]");
+  TimeSeries force = Series("peak_force_vs_cycle", "cycle", "peak plate force [N]");
+  TimeSeries at_grid = Series("porosity_at_geogrid_vs_cycle", "cycle", "porosity above geogrid [-]");
+  TimeSeries tension = Series("bond_max_tension_vs_cycle", "cycle", "largest bond tension [N]");
+  TimeSeries duration = Series("cycle_duration", "cycle", "simulated time of the cycle [s]");
+  for (const cy::CycleRecord& r : t.cycles) {
+    rut.x.push_back(r.cycle);
+    rut.y.push_back(r.rut);
+    force.x.push_back(r.cycle);
+    force.y.push_back(r.peak_force);
+    duration.x.push_back(r.cycle);
+    duration.y.push_back(r.duration);
+    if (grid) {
+      at_grid.x.push_back(r.cycle);
+      at_grid.y.push_back(r.porosity_above_geogrid);
+      tension.x.push_back(r.cycle);
+      tension.y.push_back(r.bond_max_tension);
+    }
+  }
+  out.series.push_back(rut);
+  out.series.push_back(force);
+  out.series.push_back(duration);
+  if (!t.cycles.empty()) {
+    for (const auto& [which, record] :
+         {std::pair{"first", &t.cycles.front()}, std::pair{"last", &t.cycles.back()}}) {
+      TimeSeries profile = Series(std::string("porosity_profile_") + which,
+                                  "slab centre height [m]", "porosity [-]");
+      for (std::size_t k = 0; k < record->porosity_profile.size(); ++k) {
+        profile.x.push_back((k + 0.5) * o.porosity_slice);
+        profile.y.push_back(record->porosity_profile[k]);
+      }
+      out.series.push_back(profile);
+    }
+  }
+  if (grid) {
+    out.series.push_back(at_grid);
+    out.series.push_back(tension);
+  }
+}
+
+// The unstabilized twin of `main`: run, reported, checked; `message` set when it failed.
+void RunTwin(const CaseResult& main, const CyclicPlateOptions& o, const cy::SpecimenSpec& spec,
+             const cy::PlateTestOptions& plate, std::uint64_t seed, const std::string& cache,
+             const std::string& run_key, RunValidity& validity, std::string& message,
+             TestOutcome& out) {
+  const cy::PreparedSpecimen& sp = main.specimen;
+  cy::SpecimenSpec bare = spec;
+  bare.stabilized = false;
+  // One target porosity for both cases (thesis §5.3.2): the twin is compacted so that at
+  // rest it has the stabilized specimen's settled porosity (settled_porosity_match.h). A
+  // set compaction_porosity or compact_to_refusal = false applies to both cases as it
+  // stands. Not a requirement: a twin that refuses looser keeps its refusal porosity.
+  if (o.twin_compaction == "same_porosity" && bare.compact_to_refusal &&
+      bare.compaction_porosity == 0.0 && sp.compaction_time > 0.0) {
+    bare.settled_porosity_target = sp.layer_porosity;
+  }
+  CaseResult twin = RunCase(o, bare, plate, seed, cache, run_key);
+  TimeSeries rut_u = Series("rut_unstabilized_vs_cycle", "cycle", "rut [m]");
+  rut_u.x = twin.cycles;
+  rut_u.y = twin.rut;
+  out.series.push_back(rut_u);
+  ReportFits(twin.cycles, twin.rut, o, "rut_unstabilized", out);
+  out.metrics["loading_seconds"] += twin.test.wall_seconds;
+  out.metrics["preparation_seconds"] += twin.specimen.prepared_wall_seconds;
+  out.metrics["layer_porosity_unstabilized"] = twin.specimen.layer_porosity;
+  out.metrics["compaction_tries_unstabilized"] = twin.specimen.compaction_tries;
+  CheckCyclicCase("unstabilized twin", bare.layer_thickness, plate.stop_force,
+                  twin.specimen.layer_porosity, twin.test.cycles, validity);
+  if (!twin.test.ok) {
+    message = "unstabilized twin: " + twin.test.message;
+    out.status = EvaluationStatus::kFailed;
+  } else if (!twin.rut.empty()) {
+    const double bare_rut = twin.rut.back();
+    out.metrics["rut_unstabilized"] = bare_rut;
+    if (bare_rut > 0.0) out.metrics["geogrid_benefit"] = 1.0 - out.metrics["rut"] / bare_rut;
+    const auto a = out.metrics.find("rut_power_extrapolated");
+    const auto b = out.metrics.find("rut_unstabilized_power_extrapolated");
+    if (a != out.metrics.end() && b != out.metrics.end() && b->second > 0.0) {
+      out.metrics["geogrid_benefit_extrapolated"] = 1.0 - a->second / b->second;
+    }
+  }
+}
+
+}  // namespace
+
+TestOutcome CyclicPlateTest::RunWith(const CyclicPlateOptions& o, std::uint64_t seed) const {
   TestOutcome out;
-  const CyclicPlateOptions o = ReadCyclicPlateOptions(parameters, "/test/parameters", nullptr);
   // The twin needs the lower lifts twice: without a cache they go to a private temporary one.
   std::string cache = o.specimen_cache;
   std::filesystem::path temporary;
@@ -283,131 +440,25 @@ TestOutcome CyclicPlateTest::Run(const nlohmann::json& parameters, std::uint64_t
     cache = temporary.string();
   }
   try {
-    // Names this run's frame files: every parameter (a confirmation's 500 cycles apart from a
+    const cy::SpecimenSpec spec = SpecimenSpecOf(o);
+    const cy::PlateTestOptions plate = PlateTestOptionsOf(o);
+    // Names this run's frame files: every option (a confirmation's 500 cycles apart from a
     // screening's 30) and the seed.
-    const std::string run_key = Sha256Hex(parameters.dump()).substr(0, 12);
-    CaseResult main = RunCase(o, o.specimen, seed, cache, run_key);
-    const cy::PreparedSpecimen& sp = main.specimen;
-    const cy::PlateTestResult& t = main.test;
-    out.metrics["cycles_run"] = static_cast<double>(t.cycles.size());
-    out.metrics["plate_pressure"] = t.pressure;
-    out.metrics["layer_porosity"] = sp.layer_porosity;
-    if (!sp.compaction_end.empty()) {  // recorded (specimens cached before this were not)
-      out.metrics["porosity_before_compaction"] = sp.porosity_before_compaction;
-      out.metrics["compaction_time"] = sp.compaction_time;
-    }
-    for (const cy::LiftRecord& l : sp.lifts) {
-      out.metrics[fmt::format("porosity_lift_{}", l.index)] = l.porosity;
-    }
-    out.metrics["surface_height"] = sp.surface_height;
-    out.metrics["coarse_count"] = static_cast<double>(sp.counts.coarse);
-    out.metrics["fine_count"] = static_cast<double>(sp.counts.fine);
-    out.metrics["coarse_diameter"] = sp.counts.coarse_diameter;
-    out.metrics["fine_diameter"] = sp.counts.fine_diameter;
-    out.metrics["geogrid_spheres"] = sp.geogrid_spheres;
-    out.metrics["geogrid_inertia_scale"] = sp.geogrid_inertia_scale;
-    out.metrics["time_step"] = sp.time_step;
-    out.metrics["preparation_seconds"] = sp.prepared_wall_seconds;
-    out.metrics["loading_seconds"] = t.wall_seconds;
-    out.metrics["specimen_from_cache"] = sp.from_cache ? 1.0 : 0.0;
-    for (const auto& [name, value] : GiroudHanFigures(o)) out.metrics[name] = value;
-    if (!t.cycles.empty()) {
-      const cy::CycleRecord& last = t.cycles.back();
-      out.metrics["rut"] = last.rut;
-      double peak = 0.0;
-      for (const cy::CycleRecord& r : t.cycles) peak += r.peak_force;
-      out.metrics["peak_force_mean"] = peak / static_cast<double>(t.cycles.size());
-      if (sp.geogrid_spheres > 0) {
-        out.metrics["bond_max_tension"] = last.bond_max_tension;
-        out.metrics["bond_max_compression"] = last.bond_max_compression;
-        out.metrics["broken_bonds"] = last.broken_bonds;
-        out.metrics["particles_in_apertures"] = last.particles_in_apertures;
-      }
-    }
-    ReportFits(main.cycles, main.rut, o, "rut", out);
-    TimeSeries rut = Series("rut_vs_cycle", "cycle", "rut [m]");
-    TimeSeries force = Series("peak_force_vs_cycle", "cycle", "peak plate force [N]");
-    TimeSeries at_grid = Series("porosity_at_geogrid_vs_cycle", "cycle", "porosity above geogrid [-]");
-    TimeSeries tension = Series("bond_max_tension_vs_cycle", "cycle", "largest bond tension [N]");
-    TimeSeries duration = Series("cycle_duration", "cycle", "simulated time of the cycle [s]");
-    for (const cy::CycleRecord& r : t.cycles) {
-      rut.x.push_back(r.cycle);
-      rut.y.push_back(r.rut);
-      force.x.push_back(r.cycle);
-      force.y.push_back(r.peak_force);
-      duration.x.push_back(r.cycle);
-      duration.y.push_back(r.duration);
-      if (sp.geogrid_spheres > 0) {
-        at_grid.x.push_back(r.cycle);
-        at_grid.y.push_back(r.porosity_above_geogrid);
-        tension.x.push_back(r.cycle);
-        tension.y.push_back(r.bond_max_tension);
-      }
-    }
-    out.series.push_back(rut);
-    out.series.push_back(force);
-    out.series.push_back(duration);
-    if (!t.cycles.empty()) {
-      for (const auto& [which, record] :
-           {std::pair{"first", &t.cycles.front()}, std::pair{"last", &t.cycles.back()}}) {
-        TimeSeries profile = Series(std::string("porosity_profile_") + which,
-                                    "slab centre height [m]", "porosity [-]");
-        for (std::size_t k = 0; k < record->porosity_profile.size(); ++k) {
-          profile.x.push_back((k + 0.5) * o.plate.porosity_slice);
-          profile.y.push_back(record->porosity_profile[k]);
-        }
-        out.series.push_back(profile);
-      }
-    }
-    if (sp.geogrid_spheres > 0) {
-      out.series.push_back(at_grid);
-      out.series.push_back(tension);
-    }
+    const std::string run_key = Sha256Hex(Declaration().ToJson(o).dump()).substr(0, 12);
+    const CaseResult main = RunCase(o, spec, plate, seed, cache, run_key);
+    ReportMainCase(main, o, out);
+    ReportMainSeries(main, o, out);
     std::string message;
-    if (!t.ok) {
-      message = t.message;
+    if (!main.test.ok) {
+      message = main.test.message;
       out.status = EvaluationStatus::kFailed;
     }
     // Validity of each case run (cyclic_plate_validity.h); applied once both are in.
     RunValidity validity;
-    CheckCyclicCase("", o.specimen.layer_thickness, o.plate.stop_force, sp.layer_porosity,
-                    t.cycles, validity);
-    if (o.twin && t.ok) {
-      cy::SpecimenSpec bare = o.specimen;
-      bare.stabilized = false;
-      // One target porosity for both cases (thesis §5.3.2): the twin is compacted so that at
-      // rest it has the stabilized specimen's settled porosity (settled_porosity_match.h). A
-      // set compaction_porosity or compact_to_refusal = false applies to both cases as it
-      // stands. Not a requirement: a twin that refuses looser keeps its refusal porosity.
-      if (o.twin_same_porosity && bare.compact_to_refusal && bare.compaction_porosity == 0.0 &&
-          sp.compaction_time > 0.0) {
-        bare.settled_porosity_target = sp.layer_porosity;
-      }
-      CaseResult twin = RunCase(o, bare, seed, cache, run_key);
-      TimeSeries rut_u = Series("rut_unstabilized_vs_cycle", "cycle", "rut [m]");
-      rut_u.x = twin.cycles;
-      rut_u.y = twin.rut;
-      out.series.push_back(rut_u);
-      ReportFits(twin.cycles, twin.rut, o, "rut_unstabilized", out);
-      out.metrics["loading_seconds"] += twin.test.wall_seconds;
-      out.metrics["preparation_seconds"] += twin.specimen.prepared_wall_seconds;
-      out.metrics["layer_porosity_unstabilized"] = twin.specimen.layer_porosity;
-      out.metrics["compaction_tries_unstabilized"] = twin.specimen.compaction_tries;
-      CheckCyclicCase("unstabilized twin", bare.layer_thickness, o.plate.stop_force,
-                      twin.specimen.layer_porosity, twin.test.cycles, validity);
-      if (!twin.test.ok) {
-        message = "unstabilized twin: " + twin.test.message;
-        out.status = EvaluationStatus::kFailed;
-      } else if (!twin.rut.empty()) {
-        const double bare_rut = twin.rut.back();
-        out.metrics["rut_unstabilized"] = bare_rut;
-        if (bare_rut > 0.0) out.metrics["geogrid_benefit"] = 1.0 - out.metrics["rut"] / bare_rut;
-        const auto a = out.metrics.find("rut_power_extrapolated");
-        const auto b = out.metrics.find("rut_unstabilized_power_extrapolated");
-        if (a != out.metrics.end() && b != out.metrics.end() && b->second > 0.0) {
-          out.metrics["geogrid_benefit_extrapolated"] = 1.0 - a->second / b->second;
-        }
-      }
+    CheckCyclicCase("", spec.layer_thickness, plate.stop_force, main.specimen.layer_porosity,
+                    main.test.cycles, validity);
+    if (o.twin && main.test.ok) {
+      RunTwin(main, o, spec, plate, seed, cache, run_key, validity, message, out);
     }
     out.message = message;
     validity.ApplyTo(out);

@@ -256,23 +256,20 @@ bool LoadCached(const std::string& stem, World* world, nlohmann::json* record) {
   return LoadSpecimenFile(stem + ".h5", world, record);
 }
 
-}  // namespace
-
-PreparedSpecimen PrepareSpecimen(const SpecimenSpec& spec, std::uint64_t seed,
-                                 const std::string& cache_dir,
-                                 const std::function<void(const std::string&)>& log) {
-  spec.Validate("/test/parameters");
-  const auto start = std::chrono::steady_clock::now();
-  auto say = [&](const std::string& what, const World& w) {
+// The preparation's progress log: a line per stage with the simulated and wall time.
+struct Progress {
+  const Log& log;
+  std::chrono::steady_clock::time_point start;
+  void operator()(const std::string& what, const World& w) const {
     if (log) {
       log(fmt::format("[prepare] {}: t = {:.3f} s simulated, {:.1f} s wall, {} bodies, dt {:.3g} s",
                       what, w.time(), Elapsed(start), w.bodies().size(), w.time_step()));
     }
-  };
-  gradation::LayerBox box;
-  box.length_x = spec.BoxX();
-  box.length_y = spec.BoxY();
-  box.thickness = spec.layer_thickness;
+  }
+};
+
+// The binary mixture's counts for the layer (a sieve gradation: its extreme sizes and volume).
+gradation::ParticleCounts LayerCounts(const SpecimenSpec& spec, const gradation::LayerBox& box) {
   gradation::ParticleCounts counts;
   if (!spec.sieve) {
     counts = gradation::BinaryMixtureCounts(spec.mixture, box, spec.target_porosity);
@@ -282,6 +279,269 @@ PreparedSpecimen PrepareSpecimen(const SpecimenSpec& spec, std::uint64_t seed,
     counts.solid_volume = box.Volume() * (1.0 - spec.target_porosity);
     counts.porosity_used = spec.target_porosity;
   }
+  return counts;
+}
+
+// The diameters of each lift, from the counts or a sample of the sieve gradation.
+std::vector<std::vector<double>> AllLiftDiameters(const SpecimenSpec& spec,
+                                                  const gradation::LayerBox& box,
+                                                  const gradation::ParticleCounts& counts,
+                                                  std::uint64_t seed) {
+  if (!spec.sieve) return LiftDiameters(counts, spec.lifts);
+  gradation::SampleOptions sample;
+  sample.max_particles = spec.max_particles;
+  return LiftDiameters(
+      gradation::SampleParticles(*spec.sieve, box.Volume() * (1.0 - spec.target_porosity), seed,
+                                 sample),
+      spec.lifts, seed);
+}
+
+// Lifts k_begin .. k_end - 1 poured one after the other (the surcharge on the lower lifts after
+// lift geogrid_lift when `lower`), each recorded in out.lifts.
+void PourLifts(PreparedSpecimen& out, const SpecimenSpec& spec,
+               const std::vector<std::vector<double>>& lift_diameters, int k_begin, int k_end,
+               bool lower, std::uint64_t seed, double pebble, const Log& log,
+               const Progress& say) {
+  World& world = out.world;
+  for (int k = k_begin; k < k_end; ++k) {
+    LiftRecord lift;
+    lift.index = k + 1;
+    lift.spheres = static_cast<int>(lift_diameters[k].size());
+    lift.bottom = k == 0 ? 0.0 : out.lifts.back().top;
+    lift.simulated_time = PourLift(world, spec, lift_diameters[k], seed, k + 1, log);
+    if (lower && k + 1 == spec.geogrid_lift && spec.surcharge_pressure > 0.0) {
+      PlaceSurcharge(world, out.surcharge, out.surcharge_orientation, spec, pebble);
+      lift.simulated_time += Settle(world, kAggregateGroup | kSurchargeGroup, spec.settle_speed,
+                                    spec.max_settle_time, "surcharge on the lower lifts", log);
+      ParkSurcharge(world, out.surcharge, out.surcharge_orientation, spec, pebble);
+      lift.simulated_time += Settle(world, kAggregateGroup, spec.settle_speed,
+                                    spec.max_settle_time, "lower lifts after the surcharge", log);
+    }
+    lift.top = SurfaceHeight(world, kAggregateGroup, spec.Dmax());
+    out.lifts.push_back(lift);
+    say(fmt::format("lift {} ({} spheres, surface {:.4f} m)", lift.index, lift.spheres, lift.top),
+        world);
+  }
+}
+
+// A new world with the parked surcharge and the lifts below the geogrid.
+void PrepareLowerLifts(PreparedSpecimen& out, const SpecimenSpec& spec,
+                       const std::vector<std::vector<double>>& lift_diameters, std::uint64_t seed,
+                       double pebble, const Log& log, const Progress& say) {
+  World& world = out.world;
+  world = MakeWorld(spec);
+  // The surcharge exists from the start, parked: adding it later would be as good (history is
+  // kept), but this way its id is fixed.
+  const clumps::ClumpTemplate surcharge_shape = SurchargeRaft(spec.BoxX(), spec.BoxY(), pebble);
+  ClumpSpec cs;
+  cs.shape = AddClumpTemplate(world, surcharge_shape);
+  cs.material = kSteelMaterial;
+  cs.groups = kSurchargeGroup;
+  cs.mass = std::max(spec.surcharge_pressure * spec.BoxX() * spec.BoxY() / kGravity, 1e-3);
+  cs.position = {0.5 * spec.BoxX(), 0.5 * spec.BoxY(), DomainTop(spec) - 2.0 * pebble};
+  out.surcharge = world.AddClump(cs);
+  out.surcharge_orientation = world.clumps().orientation[out.surcharge];
+  ParkSurcharge(world, out.surcharge, out.surcharge_orientation, spec, pebble);
+  PourLifts(out, spec, lift_diameters, 0, spec.geogrid_lift, true, seed, pebble, log, say);
+}
+
+// The geogrid, just above the highest particle, dropped by gravity.
+void DropGeogrid(PreparedSpecimen& out, const SpecimenSpec& spec, const Log& log,
+                 const Progress& say) {
+  World& world = out.world;
+  const geogrid::GeogridProduct& product = spec.geogrid.product;
+  geogrid::SheetOptions sheet_options;
+  sheet_options.periods_x = spec.periods_x;
+  sheet_options.periods_y = spec.periods_y;
+  sheet_options.height = HighestTop(world) + product.junction_radius + kPlacementGap;
+  const geogrid::GeogridGeometry sheet = geogrid::GenerateTriaxialSheet(product, sheet_options);
+  world.Prepare();
+  double scale = spec.geogrid_inertia_scale;
+  if (scale == 0.0) {
+    const double ratio = world.critical_time_step() / GeogridCriticalStep(spec, sheet);
+    scale = std::max(1.0, ratio * ratio);
+  }
+  out.geogrid_inertia_scale = scale;
+  const BondTypeId bond = world.AddBondType(spec.geogrid.bond);
+  geogrid::InstallGeogrid(world, sheet, kGeogridMaterial, bond, kGeogridGroup, scale);
+  out.geogrid_spheres = static_cast<int>(sheet.size());
+  out.geogrid_bonds = static_cast<int>(sheet.bonds.size());
+  Settle(world, kGeogridGroup | kAggregateGroup, spec.settle_speed, spec.max_settle_time,
+         "dropping the geogrid", log);
+  say(fmt::format("geogrid ({} spheres, inertia scale {:.4g})", sheet.size(), scale), world);
+}
+
+// The compaction under the surcharge (compaction_monitor.h) and the final settling, on the
+// poured layer.
+class Compaction {
+ public:
+  Compaction(PreparedSpecimen& out, const SpecimenSpec& spec, double pebble, const Log& log,
+             const Progress& say)
+      : out_(out), spec_(spec), pebble_(pebble), log_(log), say_(say),
+        own_(spec.compaction_porosity > 0.0),
+        limit_(own_ ? spec.compaction_porosity : spec.target_porosity + spec.porosity_tolerance),
+        // To refusal the surcharge always goes on (unless the layer is already at its stop
+        // porosity); to a porosity only while the layer is above it.
+        to_refusal_(spec.compact_to_refusal && !own_) {
+    out_.porosity_before_compaction = Porosity();
+  }
+
+  // The whole compaction: once, or to a settled porosity target.
+  void Run() {
+    if (to_refusal_ && spec_.settled_porosity_target > 0.0) {
+      ToSettledPorosity();
+    } else {
+      CompactAndSettle(to_refusal_ ? spec_.compaction_stop_porosity : 0.0);
+    }
+  }
+
+ private:
+  double Porosity() const {
+    return LayerPorosity(out_.world, SurfaceHeight(out_.world, kAggregateGroup, spec_.Dmax()));
+  }
+
+  // Under the surcharge until `rule` ends it or max_compaction_time; returns the porosity.
+  double UnderSurcharge(const CompactionRule& rule, SettledTry& attempt) {
+    World& world = out_.world;
+    CompactionMonitor monitor(rule);
+    PlaceSurcharge(world, out_.surcharge, out_.surcharge_orientation, spec_, pebble_);
+    world.Prepare();
+    const double weight = spec_.surcharge_pressure * spec_.BoxX() * spec_.BoxY();
+    const auto chunk = std::max<std::int64_t>(1, std::llround(kCheckInterval / world.time_step()));
+    const double t0 = world.time();
+    double porosity = out_.porosity_before_compaction;
+    CompactionState state = CompactionState::kCompacting;
+    while (state == CompactionState::kCompacting &&
+           world.time() - t0 < spec_.max_compaction_time) {
+      Check(world.Run(chunk), "compaction under the surcharge");
+      porosity = Porosity();
+      const bool resting = world.clumps().contact_force[out_.surcharge].z >= 0.5 * weight;
+      state = monitor.Add(world.time(), porosity, resting);
+      say_(fmt::format("compacting, porosity {:.4f}{}", porosity,
+                       resting ? "" : " (surcharge landing)"),
+           world);
+    }
+    attempt.refused = state != CompactionState::kReached;
+    out_.compaction_time = world.time() - t0;
+    out_.compaction_end = state == CompactionState::kCompacting ? "time limit" : ToString(state);
+    say_(fmt::format("compaction ended ({}), porosity {:.4f} from {:.4f}", out_.compaction_end,
+                     porosity, out_.porosity_before_compaction),
+         world);
+    ParkSurcharge(world, out_.surcharge, out_.surcharge_orientation, spec_, pebble_);
+    return porosity;
+  }
+
+  // One compaction, ending at or below `stop` (0: none) or by refusal, then the final settling.
+  SettledTry CompactAndSettle(double stop) {
+    SettledTry attempt;
+    attempt.stop_porosity = stop;
+    double porosity = out_.porosity_before_compaction;
+    out_.compaction_time = 0.0;
+    out_.compaction_end = "not needed";
+    const bool at_stop = stop > 0.0 && porosity <= stop;
+    if (((to_refusal_ && !at_stop) || porosity > limit_) && spec_.surcharge_pressure > 0.0) {
+      attempt.compacted = true;
+      CompactionRule rule;
+      // Without refusal the compaction stops at target + tolerance, as it always did.
+      rule.stop_porosity = to_refusal_ ? stop : limit_;
+      // Refusal also ends a compaction to a porosity it cannot reach (the error below says so).
+      rule.refusal_change = spec_.compact_to_refusal ? spec_.refusal_porosity_change : 0.0;
+      rule.refusal_window = spec_.refusal_window;
+      porosity = UnderSurcharge(rule, attempt);
+    }
+    out_.porosity_after_compaction = porosity;
+    if (porosity > limit_) {
+      throw PreparationError(
+          own_ ? "/test/parameters/compaction_porosity" : "/test/parameters/target_porosity",
+          FormatNumber(own_ ? spec_.compaction_porosity : spec_.target_porosity),
+          fmt::format("not reached: the layer's porosity is {:.4f} after {:.3g} s under the "
+                      "surcharge ({:.4g} Pa; compaction ended: {}; limit {:.4f}: "
+                      "compaction_porosity, or target + porosity_tolerance); raise "
+                      "target_porosity or compaction_porosity, surcharge_pressure or "
+                      "max_compaction_time, or lower preparation_friction",
+                      porosity, out_.compaction_time, spec_.surcharge_pressure,
+                      out_.compaction_end, limit_));
+    }
+    SetAggregateFriction(out_.world, spec_, spec_.aggregate.friction,
+                         spec_.aggregate.rolling_friction);
+    Settle(out_.world, kAggregateGroup | kGeogridGroup, spec_.settle_speed, spec_.max_settle_time,
+           "final settling", log_);
+    attempt.settled_porosity = Porosity();
+    return attempt;
+  }
+
+  // A porosity at rest to match (settled_porosity_match.h): each try starts from the state
+  // before compaction, and the one closest to the target is kept.
+  void ToSettledPorosity() {
+    World& world = out_.world;
+    const World before = world;
+    SettledPorosityMatch match(spec_.settled_porosity_target, spec_.settled_porosity_tolerance,
+                               spec_.settled_porosity_tries, out_.porosity_before_compaction);
+    double stop = match.FirstStop();
+    std::optional<World> best_world;
+    struct {
+      double time = 0.0, porosity_after = 0.0;
+      std::string end;
+    } best;  // the kept try's compaction record
+    for (;;) {
+      const SettledTry attempt = CompactAndSettle(stop);
+      say_(fmt::format("try {}: stop {:.4f}, settled {:.4f} (target {:.4f})",
+                       match.tries().size() + 1, stop, attempt.settled_porosity,
+                       spec_.settled_porosity_target),
+           world);
+      const bool again = match.Add(attempt);
+      if (match.BestTry() + 1 == match.tries().size()) {
+        best_world = world;
+        best = {out_.compaction_time, out_.porosity_after_compaction, out_.compaction_end};
+      }
+      if (!again) break;
+      stop = match.NextStop();
+      world = before;
+    }
+    world = std::move(*best_world);
+    out_.compaction_time = best.time;
+    out_.compaction_end = best.end;
+    out_.porosity_after_compaction = best.porosity_after;
+    out_.compaction_tries = static_cast<int>(match.tries().size());
+    out_.settled_match = match.outcome();
+  }
+
+  PreparedSpecimen& out_;
+  const SpecimenSpec& spec_;
+  const double pebble_;
+  const Log& log_;
+  const Progress& say_;
+  const bool own_;       // compaction_porosity set: the compaction ends there
+  const double limit_;   // the most the layer may be after compaction
+  const bool to_refusal_;
+};
+
+// The prepared layer's figures, from its final state.
+void RecordPreparedLayer(PreparedSpecimen& out, const SpecimenSpec& spec) {
+  const World& world = out.world;
+  out.surface_height = SurfaceHeight(world, kAggregateGroup, spec.Dmax());
+  out.layer_porosity = LayerPorosity(world, out.surface_height);
+  // Lift porosities from the final state, each lift between the surface heights measured when
+  // it was poured (the top one up to the final surface).
+  for (std::size_t k = 0; k < out.lifts.size(); ++k) {
+    LiftRecord& l = out.lifts[k];
+    if (k + 1 == out.lifts.size()) l.top = out.surface_height;
+    l.porosity = SlabPorosity(world, kAggregateGroup, l.bottom, std::min(l.top, out.surface_height));
+  }
+  if (spec.stabilized) out.geogrid_height = MeanHeight(world, kGeogridGroup);
+  out.time_step = world.time_step();
+  out.simulated_time = world.time();
+}
+
+}  // namespace
+
+PreparedSpecimen PrepareSpecimen(const SpecimenSpec& spec, std::uint64_t seed,
+                                 const std::string& cache_dir,
+                                 const std::function<void(const std::string&)>& log) {
+  spec.Validate("/test/parameters");
+  const Progress say{log, std::chrono::steady_clock::now()};
+  const gradation::LayerBox box{spec.BoxX(), spec.BoxY(), spec.layer_thickness};
+  const gradation::ParticleCounts counts = LayerCounts(spec, box);
 
   std::string base_stem, prepared_stem;
   if (!cache_dir.empty()) {
@@ -304,225 +564,30 @@ PreparedSpecimen PrepareSpecimen(const SpecimenSpec& spec, std::uint64_t seed,
   }
 
   const double pebble = SurchargePebbleRadius(spec);
-  std::vector<std::vector<double>> lift_diameters;
-  if (spec.sieve) {
-    gradation::SampleOptions sample;
-    sample.max_particles = spec.max_particles;
-    lift_diameters = LiftDiameters(
-        gradation::SampleParticles(*spec.sieve, box.Volume() * (1.0 - spec.target_porosity), seed,
-                                   sample),
-        spec.lifts, seed);
-  } else {
-    lift_diameters = LiftDiameters(counts, spec.lifts);
-  }
-  World& world = out.world;
+  const std::vector<std::vector<double>> lift_diameters =
+      AllLiftDiameters(spec, box, counts, seed);
   double base_wall_from_cache = 0.0;  // preparation time of lifts loaded from the cache
-  if (!base_stem.empty() && LoadCached(base_stem, &world, &record)) {
+  if (!base_stem.empty() && LoadCached(base_stem, &out.world, &record)) {
     ReadSpecimenRecord(record, out);
     base_wall_from_cache = out.prepared_wall_seconds;
-    world.SetThreads(spec.threads);
+    out.world.SetThreads(spec.threads);
   } else {
-    world = MakeWorld(spec);
-    // The surcharge exists from the start, parked: adding it later would be as good (history is
-    // kept), but this way its id is fixed.
-    const clumps::ClumpTemplate surcharge_shape =
-        SurchargeRaft(spec.BoxX(), spec.BoxY(), pebble);
-    ClumpSpec cs;
-    cs.shape = AddClumpTemplate(world, surcharge_shape);
-    cs.material = kSteelMaterial;
-    cs.groups = kSurchargeGroup;
-    cs.mass = std::max(spec.surcharge_pressure * spec.BoxX() * spec.BoxY() / kGravity, 1e-3);
-    cs.position = {0.5 * spec.BoxX(), 0.5 * spec.BoxY(), DomainTop(spec) - 2.0 * pebble};
-    out.surcharge = world.AddClump(cs);
-    out.surcharge_orientation = world.clumps().orientation[out.surcharge];
-    ParkSurcharge(world, out.surcharge, out.surcharge_orientation, spec, pebble);
-    for (int k = 0; k < spec.geogrid_lift; ++k) {
-      LiftRecord lift;
-      lift.index = k + 1;
-      lift.spheres = static_cast<int>(lift_diameters[k].size());
-      lift.bottom = k == 0 ? 0.0 : out.lifts.back().top;
-      lift.simulated_time = PourLift(world, spec, lift_diameters[k], seed, k + 1, log);
-      if (k + 1 == spec.geogrid_lift && spec.surcharge_pressure > 0.0) {
-        PlaceSurcharge(world, out.surcharge, out.surcharge_orientation, spec, pebble);
-        lift.simulated_time += Settle(world, kAggregateGroup | kSurchargeGroup, spec.settle_speed,
-                                      spec.max_settle_time, "surcharge on the lower lifts", log);
-        ParkSurcharge(world, out.surcharge, out.surcharge_orientation, spec, pebble);
-        lift.simulated_time += Settle(world, kAggregateGroup, spec.settle_speed,
-                                      spec.max_settle_time, "lower lifts after the surcharge", log);
-      }
-      lift.top = SurfaceHeight(world, kAggregateGroup, spec.Dmax());
-      out.lifts.push_back(lift);
-      say(fmt::format("lift {} ({} spheres, surface {:.4f} m)", lift.index, lift.spheres, lift.top),
-          world);
-    }
-    out.simulated_time = world.time();
-    out.prepared_wall_seconds = Elapsed(start);
-    if (!base_stem.empty()) SaveCached(world, SpecimenRecordJson(out), base_stem);
+    PrepareLowerLifts(out, spec, lift_diameters, seed, pebble, log, say);
+    out.simulated_time = out.world.time();
+    out.prepared_wall_seconds = Elapsed(say.start);
+    if (!base_stem.empty()) SaveCached(out.world, SpecimenRecordJson(out), base_stem);
   }
-
-  // The geogrid, just above the highest particle, dropped by gravity.
-  if (spec.stabilized) {
-    const geogrid::GeogridProduct& product = spec.geogrid.product;
-    geogrid::SheetOptions sheet_options;
-    sheet_options.periods_x = spec.periods_x;
-    sheet_options.periods_y = spec.periods_y;
-    sheet_options.height = HighestTop(world) + product.junction_radius + kPlacementGap;
-    const geogrid::GeogridGeometry sheet = geogrid::GenerateTriaxialSheet(product, sheet_options);
-    world.Prepare();
-    double scale = spec.geogrid_inertia_scale;
-    if (scale == 0.0) {
-      const double ratio = world.critical_time_step() / GeogridCriticalStep(spec, sheet);
-      scale = std::max(1.0, ratio * ratio);
-    }
-    out.geogrid_inertia_scale = scale;
-    const BondTypeId bond = world.AddBondType(spec.geogrid.bond);
-    geogrid::InstallGeogrid(world, sheet, kGeogridMaterial, bond, kGeogridGroup, scale);
-    out.geogrid_spheres = static_cast<int>(sheet.size());
-    out.geogrid_bonds = static_cast<int>(sheet.bonds.size());
-    Settle(world, kGeogridGroup | kAggregateGroup, spec.settle_speed, spec.max_settle_time,
-           "dropping the geogrid", log);
-    say(fmt::format("geogrid ({} spheres, inertia scale {:.4g})", sheet.size(), scale), world);
-  }
-
+  if (spec.stabilized) DropGeogrid(out, spec, log, say);
   // The upper lifts, on the geogrid.
-  for (int k = spec.geogrid_lift; k < spec.lifts; ++k) {
-    LiftRecord lift;
-    lift.index = k + 1;
-    lift.spheres = static_cast<int>(lift_diameters[k].size());
-    lift.bottom = out.lifts.back().top;
-    lift.simulated_time = PourLift(world, spec, lift_diameters[k], seed, k + 1, log);
-    lift.top = SurfaceHeight(world, kAggregateGroup, spec.Dmax());
-    out.lifts.push_back(lift);
-    say(fmt::format("lift {} ({} spheres, surface {:.4f} m)", lift.index, lift.spheres, lift.top),
-        world);
-  }
-
-  // Compaction under the surcharge (compaction_monitor.h), then the specimen at rest.
-  const double column = spec.Dmax();
-  const bool own = spec.compaction_porosity > 0.0;
-  const double limit = own ? spec.compaction_porosity
-                           : spec.target_porosity + spec.porosity_tolerance;
-  out.porosity_before_compaction =
-      LayerPorosity(world, SurfaceHeight(world, kAggregateGroup, column));
-  // To refusal the surcharge always goes on (unless the layer is already at its stop porosity);
-  // to a porosity only while the layer is above it.
-  const bool to_refusal = spec.compact_to_refusal && !own;
-  // One compaction, ending at or below `stop` (0: none) or by refusal, then the final settling.
-  const auto compact_and_settle = [&](double stop) {
-    SettledTry attempt;
-    attempt.stop_porosity = stop;
-    double porosity = out.porosity_before_compaction;
-    out.compaction_time = 0.0;
-    out.compaction_end = "not needed";
-    const bool at_stop = stop > 0.0 && porosity <= stop;
-    if (((to_refusal && !at_stop) || porosity > limit) && spec.surcharge_pressure > 0.0) {
-      attempt.compacted = true;
-      CompactionRule rule;
-      // Without refusal the compaction stops at target + tolerance, as it always did.
-      rule.stop_porosity = to_refusal ? stop : limit;
-      // Refusal also ends a compaction to a porosity it cannot reach (the error below says so).
-      rule.refusal_change = spec.compact_to_refusal ? spec.refusal_porosity_change : 0.0;
-      rule.refusal_window = spec.refusal_window;
-      CompactionMonitor monitor(rule);
-      PlaceSurcharge(world, out.surcharge, out.surcharge_orientation, spec, pebble);
-      world.Prepare();
-      const double weight = spec.surcharge_pressure * spec.BoxX() * spec.BoxY();
-      const auto chunk =
-          std::max<std::int64_t>(1, std::llround(kCheckInterval / world.time_step()));
-      const double t0 = world.time();
-      CompactionState state = CompactionState::kCompacting;
-      while (state == CompactionState::kCompacting &&
-             world.time() - t0 < spec.max_compaction_time) {
-        Check(world.Run(chunk), "compaction under the surcharge");
-        porosity = LayerPorosity(world, SurfaceHeight(world, kAggregateGroup, column));
-        const bool resting = world.clumps().contact_force[out.surcharge].z >= 0.5 * weight;
-        state = monitor.Add(world.time(), porosity, resting);
-        say(fmt::format("compacting, porosity {:.4f}{}", porosity,
-                        resting ? "" : " (surcharge landing)"),
-            world);
-      }
-      attempt.refused = state != CompactionState::kReached;
-      out.compaction_time = world.time() - t0;
-      out.compaction_end =
-          state == CompactionState::kCompacting ? "time limit" : ToString(state);
-      say(fmt::format("compaction ended ({}), porosity {:.4f} from {:.4f}", out.compaction_end,
-                      porosity, out.porosity_before_compaction),
-          world);
-      ParkSurcharge(world, out.surcharge, out.surcharge_orientation, spec, pebble);
-    }
-    out.porosity_after_compaction = porosity;
-    if (porosity > limit) {
-      throw PreparationError(
-          own ? "/test/parameters/compaction_porosity" : "/test/parameters/target_porosity",
-          FormatNumber(own ? spec.compaction_porosity : spec.target_porosity),
-          fmt::format("not reached: the layer's porosity is {:.4f} after {:.3g} s under the "
-                      "surcharge ({:.4g} Pa; compaction ended: {}; limit {:.4f}: "
-                      "compaction_porosity, or target + porosity_tolerance); raise "
-                      "target_porosity or compaction_porosity, surcharge_pressure or "
-                      "max_compaction_time, or lower preparation_friction",
-                      porosity, out.compaction_time, spec.surcharge_pressure,
-                      out.compaction_end, limit));
-    }
-    SetAggregateFriction(world, spec, spec.aggregate.friction, spec.aggregate.rolling_friction);
-    Settle(world, kAggregateGroup | kGeogridGroup, spec.settle_speed, spec.max_settle_time,
-           "final settling", log);
-    attempt.settled_porosity =
-        LayerPorosity(world, SurfaceHeight(world, kAggregateGroup, column));
-    return attempt;
-  };
-  if (to_refusal && spec.settled_porosity_target > 0.0) {
-    // A porosity at rest to match (settled_porosity_match.h): each try starts from the state
-    // before compaction, and the one closest to the target is kept.
-    const World before = world;
-    SettledPorosityMatch match(spec.settled_porosity_target, spec.settled_porosity_tolerance,
-                               spec.settled_porosity_tries, out.porosity_before_compaction);
-    double stop = match.FirstStop();
-    std::optional<World> best_world;
-    struct {
-      double time = 0.0, porosity_after = 0.0;
-      std::string end;
-    } best;  // the kept try's compaction record
-    for (;;) {
-      const SettledTry attempt = compact_and_settle(stop);
-      say(fmt::format("try {}: stop {:.4f}, settled {:.4f} (target {:.4f})", match.tries().size() + 1,
-                      stop, attempt.settled_porosity, spec.settled_porosity_target),
-          world);
-      const bool again = match.Add(attempt);
-      if (match.BestTry() + 1 == match.tries().size()) {
-        best_world = world;
-        best = {out.compaction_time, out.porosity_after_compaction, out.compaction_end};
-      }
-      if (!again) break;
-      stop = match.NextStop();
-      world = before;
-    }
-    world = std::move(*best_world);
-    out.compaction_time = best.time;
-    out.compaction_end = best.end;
-    out.porosity_after_compaction = best.porosity_after;
-    out.compaction_tries = static_cast<int>(match.tries().size());
-    out.settled_match = match.outcome();
-  } else {
-    compact_and_settle(to_refusal ? spec.compaction_stop_porosity : 0.0);
-  }
-
-  say("settled", world);
-  out.surface_height = SurfaceHeight(world, kAggregateGroup, column);
-  out.layer_porosity = LayerPorosity(world, out.surface_height);
-  // Lift porosities from the final state, each lift between the surface heights measured when
-  // it was poured (the top one up to the final surface).
-  for (std::size_t k = 0; k < out.lifts.size(); ++k) {
-    LiftRecord& l = out.lifts[k];
-    if (k + 1 == out.lifts.size()) l.top = out.surface_height;
-    l.porosity = SlabPorosity(world, kAggregateGroup, l.bottom, std::min(l.top, out.surface_height));
-  }
-  if (spec.stabilized) out.geogrid_height = MeanHeight(world, kGeogridGroup);
-  out.time_step = world.time_step();
-  out.simulated_time = world.time();
-  out.wall_seconds = Elapsed(start);
+  PourLifts(out, spec, lift_diameters, spec.geogrid_lift, spec.lifts, false, seed, pebble, log,
+            say);
+  Compaction(out, spec, pebble, log, say).Run();
+  say("settled", out.world);
+  RecordPreparedLayer(out, spec);
+  out.wall_seconds = Elapsed(say.start);
   out.prepared_wall_seconds = base_wall_from_cache + out.wall_seconds;
   if (!prepared_stem.empty()) {
-    SaveCached(world, SpecimenRecordJson(out), prepared_stem);
+    SaveCached(out.world, SpecimenRecordJson(out), prepared_stem);
     out.snapshot_path = prepared_stem + ".h5";
   }
   return out;

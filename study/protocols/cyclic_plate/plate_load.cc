@@ -90,6 +90,75 @@ void PlateTestOptions::Validate(const std::string& path, double box_x, double bo
   if (!(porosity_slice > 0.0)) fail("porosity_slice", porosity_slice, "must be > 0 [m]");
 }
 
+namespace {
+
+// The loading plate, a rigid clump put high above the layer (placed at each drop), with its
+// weight: gravity on its (scaled) mass and the rest applied.
+// `flat`: its orientation as created (its principal frame), to put it back flat at each drop.
+ClumpId AddPlate(World& world, const PlateTestOptions& options, double plate_mass, double cx,
+                 double cy, Quat& flat) {
+  const Domain& d = world.domain();
+  ClumpSpec plate_spec;
+  plate_spec.shape = AddClumpTemplate(
+      world, clumps::LoadingPlate(options.plate_diameter, options.plate_pebble_radius));
+  plate_spec.material = kSteelMaterial;
+  plate_spec.groups = kPlateGroup;
+  plate_spec.mass = plate_mass * options.plate_inertia_scale;
+  plate_spec.position = {cx, cy, d.upper.z - 2.0 * options.plate_pebble_radius};
+  const ClumpId plate = world.AddClump(plate_spec);
+  flat = world.clumps().orientation[plate];
+  if (options.guided) world.SetClumpFreeDofs(plate, kClumpMoveZ);
+  // Gravity pulls on the plate's (scaled) mass; the rest of its weight is applied (exactly
+  // nothing at scale 1, so that the default run is the one it always was).
+  const double gravity_weight = plate_spec.mass * kGravity;
+  const Vec3 weight_top_up = options.plate_inertia_scale == 1.0
+                                 ? Vec3{}
+                                 : Vec3{0.0, 0.0, -(options.plate_weight - gravity_weight)};
+  world.SetClumpAppliedForce(plate, weight_top_up);
+  return plate;
+}
+
+// Unloading: the plate is raised at unload_speed, its weight carried, until it touches
+// nothing (or its force fell to seating_force). Lifting it off in one step would release the
+// layer's elastic energy at once and shoot the top particles out at metres per second (a fine
+// sphere under a 5 kN contact at kn = 2e7 N/m leaves at about 17 m/s).
+// The plate is driven at exactly unload_speed, every degree of freedom locked at that
+// velocity (engine: SetClumpFreeDofs with a held velocity), as by a jack. (Lifting it in
+// runs of 10 steps, so that the steps' passes fuse, measured no faster.)
+void Unload(World& world, ClumpId plate, const PlateTestOptions& options, int cycle,
+            CycleRecord& r, PlateTestResult& result) {
+  world.SetClumpFreeDofs(plate, 0, Vec3{0.0, 0.0, options.unload_speed});
+  const double unload_start = world.time();
+  while (world.time() - unload_start < options.max_cycle_time) {
+    const RunStatus status = world.Step();
+    if (!status.ok()) {
+      result.ok = false;
+      result.message = fmt::format("cycle {} (unloading): {}", cycle, status.message);
+      break;
+    }
+    if (world.clumps().contact_force[plate].z <= options.seating_force) break;
+  }
+  r.unload_duration = world.time() - unload_start;
+}
+
+// The layer's state after a cycle: porosity profile, the slabs beside the geogrid, its bonds.
+void MeasureLayer(const World& world, const PreparedSpecimen& specimen,
+                  const PlateTestOptions& options, CycleRecord& r) {
+  r.porosity_profile =
+      PorosityProfile(world, kAggregateGroup, 0.0, specimen.surface_height, options.porosity_slice);
+  if (specimen.geogrid_spheres > 0) {
+    const double plane = MeanHeight(world, kGeogridGroup);
+    r.porosity_above_geogrid =
+        SlabPorosity(world, kAggregateGroup, plane, plane + options.porosity_slice);
+    r.porosity_below_geogrid =
+        SlabPorosity(world, kAggregateGroup, plane - options.porosity_slice, plane);
+    GeogridStatistics(world, r);
+    r.particles_in_apertures = ParticlesCrossing(world, plane);
+  }
+}
+
+}  // namespace
+
 PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions& options,
                              const std::function<void(const CycleRecord&)>& on_cycle) {
   const auto start = std::chrono::steady_clock::now();
@@ -102,29 +171,13 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
   result.plate_mass = options.plate_weight / kGravity;
 
   world.SetLocalDamping(options.local_damping);
-  ClumpSpec plate_spec;
-  plate_spec.shape = AddClumpTemplate(
-      world, clumps::LoadingPlate(options.plate_diameter, options.plate_pebble_radius));
-  plate_spec.material = kSteelMaterial;
-  plate_spec.groups = kPlateGroup;
-  plate_spec.mass = result.plate_mass * options.plate_inertia_scale;
-  plate_spec.position = {cx, cy, d.upper.z - 2.0 * options.plate_pebble_radius};
-  const ClumpId plate = world.AddClump(plate_spec);
-  const Quat flat = world.clumps().orientation[plate];
-  if (options.guided) world.SetClumpFreeDofs(plate, kClumpMoveZ);
-  // Gravity pulls on the plate's (scaled) mass; the rest of its weight is applied (exactly
-  // nothing at scale 1, so that the default run is the one it always was).
-  const double gravity_weight = plate_spec.mass * kGravity;
-  const Vec3 weight_top_up = options.plate_inertia_scale == 1.0
-                                 ? Vec3{}
-                                 : Vec3{0.0, 0.0, -(options.plate_weight - gravity_weight)};
-  world.SetClumpAppliedForce(plate, weight_top_up);
+  Quat flat;
+  const ClumpId plate = AddPlate(world, options, result.plate_mass, cx, cy, flat);
   world.Prepare();
   const std::int64_t step0 = world.step_count();
   const double t0 = world.time();
   const StageTimes times0 = world.stage_times();
 
-  const bool has_geogrid = specimen.geogrid_spheres > 0;
   double first_contact = std::nan("");
   std::set<int> snapshots(options.snapshot_cycles.begin(), options.snapshot_cycles.end());
   const std::set<int> frame_cycles(options.frame_cycles.begin(), options.frame_cycles.end());
@@ -181,41 +234,13 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
     }
     r.plate_height = world.clumps().position[plate].z;
     r.rut = first_contact - r.plate_height;
-    // Unloading: the plate is raised at unload_speed, its weight carried, until it touches
-    // nothing. Lifting it off in one step would release the layer's elastic energy at once and
-    // shoot the top particles out at metres per second (a fine sphere under a 5 kN contact at
-    // kn = 2e7 N/m leaves at about 17 m/s).
-    // The plate is driven at exactly unload_speed, every degree of freedom locked at that
-    // velocity (engine: SetClumpFreeDofs with a held velocity), as by a jack. (Lifting it in
-    // runs of 10 steps, so that the steps' passes fuse, measured no faster.)
-    world.SetClumpFreeDofs(plate, 0, Vec3{0.0, 0.0, options.unload_speed});
-    const double unload_start = world.time();
-    while (world.time() - unload_start < options.max_cycle_time) {
-      const RunStatus status = world.Step();
-      if (!status.ok()) {
-        result.ok = false;
-        result.message = fmt::format("cycle {} (unloading): {}", cycle, status.message);
-        break;
-      }
-      if (world.clumps().contact_force[plate].z <= options.seating_force) break;
-    }
-    r.unload_duration = world.time() - unload_start;
+    Unload(world, plate, options, cycle, r, result);
     seated = options.seating_force > 0.0 && result.ok;
     // Free to fall again (guided vertically, if it was), at rest until released.
     world.SetClumpFreeDofs(plate, options.guided ? kClumpMoveZ : kAllDofs);
     if (!result.ok) break;
     r.duration = world.time() - cycle_start;
-    r.porosity_profile =
-        PorosityProfile(world, kAggregateGroup, 0.0, specimen.surface_height, options.porosity_slice);
-    if (has_geogrid) {
-      const double plane = MeanHeight(world, kGeogridGroup);
-      r.porosity_above_geogrid =
-          SlabPorosity(world, kAggregateGroup, plane, plane + options.porosity_slice);
-      r.porosity_below_geogrid =
-          SlabPorosity(world, kAggregateGroup, plane - options.porosity_slice, plane);
-      GeogridStatistics(world, r);
-      r.particles_in_apertures = ParticlesCrossing(world, plane);
-    }
+    MeasureLayer(world, specimen, options, r);
     result.cycles.push_back(r);
     if (on_cycle) on_cycle(r);
     if (frames && frame_cycles.count(cycle)) frames->Append(FrameOf(world, cycle));

@@ -73,9 +73,9 @@ TEST(CyclicPlateCheck, UnknownKeysAndNestedObjects) {
                     "/test/parameters/aggregate/rolling_friction", "must be in"));
   EXPECT_TRUE(CheckOf({{"aggregate", {{"rolling_friction", 0.3}}}}).empty());
   EXPECT_TRUE(Names(CheckOf({{"aggregate", {{"shear_rotation", "twist"}}}}),
-                    "/test/parameters/aggregate/shear_rotation", "\"project\" or \"rotate\""));
+                    "/test/parameters/aggregate/shear_rotation", "one of [\"project\", \"rotate\"]"));
   EXPECT_TRUE(Names(CheckOf({{"aggregate", {{"shear_rotation", 1}}}}),
-                    "/test/parameters/aggregate/shear_rotation", "must be a string"));
+                    "/test/parameters/aggregate/shear_rotation", "must be one of"));
   EXPECT_TRUE(CheckOf({{"aggregate", {{"shear_rotation", "rotate"}}}}).empty());
   EXPECT_TRUE(CheckOf({{"aggregate", {{"shear_rotation", "project"}}}}).empty());
   EXPECT_TRUE(Names(CheckOf({{"geogrid", {{"product", "TX190"}}}}),
@@ -99,7 +99,7 @@ TEST(CyclicPlateCheck, MassScalingAndBondFailureOptions) {
   EXPECT_TRUE(Names(CheckOf({{"compaction_porosity", 0.1}}), "/test/parameters/compaction_porosity",
                     "must be 0"));
   EXPECT_TRUE(Names(CheckOf({{"twin", true}, {"twin_compaction", "equal"}}),
-                    "/test/parameters/twin_compaction", "\"same_porosity\" or \"same_effort\""));
+                    "/test/parameters/twin_compaction", "one of [\"same_porosity\", \"same_effort\"]"));
   EXPECT_TRUE(Names(CheckOf({{"plate_inertia_scale", 0.0}}), "/test/parameters/plate_inertia_scale",
                     "must be in"));
   EXPECT_TRUE(Names(CheckOf({{"plate_inertia_scale", 2.0}}), "/test/parameters/plate_inertia_scale",

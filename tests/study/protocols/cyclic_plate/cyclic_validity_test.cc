@@ -79,7 +79,7 @@ TEST(CyclicValidity, CheckRefusesTimeStepFractionsNearTheCriticalStep) {
   CyclicPlateTest test;
   auto has = [](const std::vector<ConfigIssue>& issues, const std::string& pointer) {
     for (const ConfigIssue& i : issues) {
-      if (i.pointer == pointer && i.rule.find("must be at most 0.9") != std::string::npos) {
+      if (i.pointer == pointer && i.rule.find(", 0.9]") != std::string::npos) {
         return true;
       }
     }

@@ -45,11 +45,13 @@ TEST(SpecimenKeys, TheTx190lStudysFirstDesignKeepsTheStemsItsCacheHolds) {
   const PrerunConstraints prerun(study, *test);
   const std::vector<double> first = InitialDesign(study, prerun).front();
   std::vector<ConfigIssue> issues;
-  const CyclicPlateOptions o =
-      ReadCyclicPlateOptions(ParametersAt(study, first), "/test/parameters", &issues);
-  ASSERT_TRUE(issues.empty());
-  EXPECT_EQ(Stem(SpecimenBaseKey(o.specimen, 1)), "695bb55d78b9e8efe68c8632");
-  EXPECT_EQ(Stem(SpecimenBaseKey(o.specimen, 2)), "a7be79ba70f035699b814f42");
+  CyclicPlateOptions o;
+  ASSERT_TRUE(CyclicPlateOptionSet().Read(ParametersAt(study, first), "/test/parameters", &o,
+                                          &issues));
+  ResolveCyclicPlateOptions(o);
+  const SpecimenSpec spec = SpecimenSpecOf(o);
+  EXPECT_EQ(Stem(SpecimenBaseKey(spec, 1)), "695bb55d78b9e8efe68c8632");
+  EXPECT_EQ(Stem(SpecimenBaseKey(spec, 2)), "a7be79ba70f035699b814f42");
 }
 
 TEST(SpecimenKeys, ATwinSharesTheLowerLiftsButNotTheSpecimen) {
