@@ -39,31 +39,33 @@
 
 namespace interlock::cyclic {
 
+// Built from the test's options by PlateTestOptionsOf (cyclic_plate_options.h); the defaults are
+// the declaration's (`interlock describe cyclic_plate`), not repeated here.
 struct PlateTestOptions {
-  double plate_diameter = 0.300;     // [m]
-  double plate_pebble_radius = 0.010;  // radius of the plate clump's pebbles [m]
-  double plate_weight = 50.0e3;      // [N]
-  double stop_force = 40.0e3;        // plate contact force that ends a cycle [N]
+  double plate_diameter{};       // [m]
+  double plate_pebble_radius{};  // radius of the plate clump's pebbles [m]
+  double plate_weight{};         // [N]
+  double stop_force{};           // plate contact force that ends a cycle [N]
   // The plate's inertial mass × this, its weight unchanged (the rest of the weight is an applied
   // force) [-]. The 5.1 t plate's own dynamics set how long a cycle takes; a lighter plate loads
   // faster. A check, not a default: whether the rut depends on it is measured (docs/guide.md).
-  double plate_inertia_scale = 1.0;
-  int cycles = 500;
-  double first_drop_height = 0.0;  // gap below the plate at the first release [m]; 0: Dmax
-  double redrop_gap = 0.5e-3;      // gap at every later release [m]
-  double max_cycle_time = 0.5;     // simulated time a cycle may take [s]
-  double porosity_slice = 0.025;   // slab thickness of the porosity profile [m]
-  bool guided = true;              // the plate moves only along z (false: a free clump)
-  double unload_speed = 0.05;      // the plate is raised at this speed until free [m/s]
+  double plate_inertia_scale{};
+  int cycles{};
+  double first_drop_height{};  // gap below the plate at the first release [m]
+  double redrop_gap{};         // gap at every later release [m]
+  double max_cycle_time{};     // simulated time a cycle may take [s]
+  double porosity_slice{};     // slab thickness of the porosity profile [m]
+  bool guided{};               // the plate moves only along z (false: a free clump)
+  double unload_speed{};       // the plate is raised at this speed until free [m/s]
   // > 0: the plate is raised only until its contact force falls to this seating force [N], and
   // the next cycle releases it from there: it never leaves the surface, so stones heaved beside
   // it cannot roll under it between cycles (a repeated plate load test's seating load, e.g.
   // ASTM D1195). 0: raised until free and re-dropped redrop_gap above the new surface.
-  double seating_force = 0.0;
+  double seating_force{};
   // PFC's local non-viscous damping coefficient during the loading (0: a dynamic run, every
   // dissipation from the contacts' dashpots and friction; PFC3D 4 gave balls 0.7 by default,
   // which makes every cycle quasi-static).
-  double local_damping = 0.0;
+  double local_damping{};
   std::vector<int> frame_cycles;     // ParaView frames after these cycles (0: before loading) ...
   std::string frame_stem;            // ... into frame_stem.h5 / .xdmf (study/store/frame_file.h)
   std::vector<int> snapshot_cycles;  // save a World snapshot after these cycles ...
