@@ -14,6 +14,7 @@
 #include "study/config/config_file.h"
 #include "study/config/study_parser.h"
 #include "study/protocols/registry.h"
+#include "study/runner/design_space_check.h"
 #include "study/runner/mpi_session.h"
 #include "study/runner/study_runner.h"
 #include "study/runner/task_runner.h"
@@ -31,14 +32,39 @@ struct RunArgs {
   MpiOptions mpi;  // --worker-timeout, --task-deadline
 };
 
+// Adds to `issues` the test's issues (CheckTestParameters) of a study whose parse found some
+// but left it whole, so that one pass lists a misspelt key, a bad bound and a bad test
+// parameter together. A variable's bad path is listed once (the parser's wording).
+void AddTestIssues(const StudySpec& spec, std::vector<ConfigIssue>& issues) {
+  std::vector<ConfigIssue> more;
+  try {
+    more = CheckTestParameters(spec);
+  } catch (const std::exception&) {
+    return;  // a document the parser refused may not hold the shapes the test checks read
+  }
+  const std::size_t parsed = issues.size();
+  for (ConfigIssue& issue : more) {
+    bool listed = false;
+    for (std::size_t k = 0; k < parsed && !listed; ++k) {
+      listed = issues[k].pointer == issue.pointer &&
+               (issues[k].rule == issue.rule || issue.pointer.ends_with("/path"));
+    }
+    if (!listed) issues.push_back(std::move(issue));
+  }
+}
+
 // Parses and validates a study file; prints every issue and exits 2 on any.
 StudySpec LoadOrExit(const std::string& path, std::string& text) {
   try {
     LoadedConfig loaded = LoadConfigFile(path);
     text = loaded.text;
     std::vector<ConfigIssue> issues;
-    StudySpec spec = ParseStudy(loaded.document, issues);
-    if (!issues.empty()) throw ConfigError(path, issues);
+    bool whole = false;
+    StudySpec spec = ParseStudy(loaded.document, issues, &whole);
+    if (!issues.empty()) {
+      if (whole) AddTestIssues(spec, issues);
+      throw ConfigError(path, issues);
+    }
     return spec;
   } catch (const ConfigError& e) {
     fmt::print(stderr, "{}\n", e.what());

@@ -36,6 +36,7 @@ add_library(interlock_study
   protocols/cyclic_plate/plate_load.cc
   protocols/cyclic_plate/world_frame.cc
   protocols/cyclic_plate/specimen_file.cc
+  runner/design_space_check.cc
   runner/evaluator.cc
   runner/prerun_constraints.cc
   runner/progress.cc

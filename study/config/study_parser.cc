@@ -455,6 +455,29 @@ ConfirmSpec ParseConfirm(const json& object, const DesignSpec& design, std::vect
   return confirm;
 }
 
+// Schema issues that leave the document's structure sound: unknown keys only, which the
+// rest of the checks can read past as if they were absent.
+bool OnlyUnknownKeys(const std::vector<ConfigIssue>& schema_issues) {
+  for (const ConfigIssue& i : schema_issues) {
+    if (i.pointer.empty() || i.rule.rfind("unknown key", 0) != 0) return false;
+  }
+  return true;
+}
+
+// The document without the members at `issues`' pointers.
+json WithoutMembers(json document, const std::vector<ConfigIssue>& issues) {
+  for (const ConfigIssue& i : issues) {
+    try {
+      const json::json_pointer member(i.pointer);
+      json& parent = document.at(member.parent_pointer());
+      if (parent.is_object()) parent.erase(member.back());
+    } catch (const json::exception&) {
+      // Already gone with its parent.
+    }
+  }
+  return document;
+}
+
 }  // namespace
 
 std::string_view StudySchemaText() { return generated::kStudySchemaJson; }
@@ -466,10 +489,22 @@ const SchemaValidator& StudySchemaValidator() {
 }
 
 StudySpec ParseStudy(const json& document, std::vector<ConfigIssue>& issues) {
+  return ParseStudy(document, issues, nullptr);
+}
+
+StudySpec ParseStudy(const json& document, std::vector<ConfigIssue>& issues, bool* whole) {
   StudySpec spec;
+  if (whole) *whole = true;
   std::vector<ConfigIssue> schema_issues = StudySchemaValidator().Validate(document);
   if (!schema_issues.empty()) {
     issues.insert(issues.end(), schema_issues.begin(), schema_issues.end());
+    // A misspelt key breaks no structure: the rest is parsed without it, and every semantic
+    // issue comes with it (and, through `whole`, the test's own checks).
+    if (OnlyUnknownKeys(schema_issues)) {
+      const json pruned = WithoutMembers(document, schema_issues);
+      if (StudySchemaValidator().Validate(pruned).empty()) return ParseStudy(pruned, issues, whole);
+    }
+    if (whole) *whole = false;
     // Still run the semantic checks of the sections in which the schema found nothing, so
     // that every error is reported in one run, not one kind of error per run.
     auto clean = [&](const std::string& key) {

@@ -14,7 +14,8 @@
 //    only continuous variables (integer and categorical ones are for sweeps);
 //  - calibrate: a relative tolerance needs a non-zero target.
 // The semantic pass runs only on a schema-valid document (it relies on the shapes the schema
-// guarantees), so a document with schema issues reports those first.
+// guarantees); a document whose only schema issues are unknown keys is parsed without them,
+// otherwise a document with schema issues gets the semantic checks of its clean sections.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -37,6 +38,15 @@ const SchemaValidator& StudySchemaValidator();
 // Appends every issue found to `issues`; the returned spec is meaningful only when none was
 // added.
 StudySpec ParseStudy(const nlohmann::json& document, std::vector<ConfigIssue>& issues);
+
+// The same, and says in `whole` whether the spec holds the whole document despite the issues:
+// true when the schema found nothing but unknown keys (the spec is parsed without them) and
+// the rest are semantic issues (a bound, an algorithm). Then the checks that need the test
+// can still run on it (study/runner/design_space_check.h), so that `interlock check` reports
+// a misspelt key, a bad bound and a bad test parameter in one pass. False when the structure
+// is broken (a missing or mistyped member): the spec is then empty.
+StudySpec ParseStudy(const nlohmann::json& document, std::vector<ConfigIssue>& issues,
+                     bool* whole);
 
 // LoadConfigFile + ParseStudy; throws ConfigError (file named) when there is any issue.
 StudySpec LoadStudyFile(const std::string& path);

@@ -14,6 +14,7 @@
 #include "optimizers/doe.h"
 #include "optimizers/nlopt_search.h"
 #include "study/protocols/registry.h"
+#include "study/runner/design_space_check.h"
 #include "study/runner/evaluator.h"
 #include "study/runner/prerun_constraints.h"
 #include "study/runner/progress.h"
@@ -114,24 +115,12 @@ std::vector<PlannedPoint> PlannedPoints(const StudySpec& spec) {
 }
 
 void CheckBeforeRun(const StudySpec& spec) {
+  // The test, the variables' paths, and the test's Check() at the start point and at every
+  // value of every design variable (design_space_check.h).
+  std::vector<ConfigIssue> issues = CheckTestParameters(spec);
   std::unique_ptr<VirtualTest> test = MakeVirtualTest(spec.test.name);
-  if (!test) {
-    std::string known;
-    for (const std::string& n : KnownVirtualTests()) known += (known.empty() ? "" : ", ") + n;
-    throw ConfigError("", {{"/test/name", "\"" + spec.test.name + "\"",
-                            "this virtual test is not available yet (available: " + known + ")"}});
-  }
-  std::vector<ConfigIssue> issues;
-  for (std::size_t i = 0; i < spec.design.variables.size(); ++i) {
-    const std::string path = VariablePath(spec.design.variables[i]);
-    if (path.rfind("/test/parameters/", 0) != 0) {
-      issues.push_back({"/design/variables/" + std::to_string(i) + "/path", "\"" + path + "\"",
-                        "must point inside /test/parameters"});
-    }
-  }
-  if (!issues.empty()) throw ConfigError("", issues);
+  if (!test) throw ConfigError("", issues);
   const nlohmann::json initial_parameters = ParametersAt(spec, StartPoint(spec));
-  issues = test->Check(initial_parameters, "/test/parameters");
   const bool calibrate = spec.kind == StudyKind::kCalibrate;
   const std::string metric = calibrate ? spec.calibrate.metric
                              : spec.objective ? spec.objective->metric
