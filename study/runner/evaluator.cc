@@ -65,6 +65,8 @@ std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector
       repeats.emplace_back(p, it->second);
       continue;
     }
+    const nlohmann::json parameters = ParametersAt(spec_, points[p]);
+    record.resolved_parameters = ResolvedParametersText(parameters);
     if (prerun_) {
       // A constraint known before running (a particle budget) that this point breaks: the
       // point is recorded, not simulated.
@@ -83,7 +85,6 @@ std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector
         continue;
       }
     }
-    const nlohmann::json parameters = ParametersAt(spec_, points[p]);
     std::size_t running = 0;
     double reused_wall = 0.0;
     for (std::size_t r = 0; r < record.replicates.size(); ++r) {
@@ -159,6 +160,15 @@ std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector
   for (const auto& [slot, k] : repeats) indices[slot] = pending_index[k];
   if (pending.empty()) progress_.Update(offset_ + finished(), BestText());
   return indices;
+}
+
+std::string Evaluator::ResolvedParametersText(const nlohmann::json& parameters) const {
+  if (!test_) return "";
+  try {
+    return test_->ResolvedParameters(parameters).dump();
+  } catch (const std::exception&) {
+    return "";  // a test that cannot say: the record keeps no options, and its runs say why
+  }
 }
 
 void Evaluator::OrderLongestFirst(

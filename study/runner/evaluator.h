@@ -102,6 +102,9 @@ class Evaluator {
 
  private:
   void Consider(const EvaluationRecord& r);
+  // The test's options at these parameters, defaults filled in, as the record keeps them
+  // (EvaluationRecord::resolved_parameters); "" when the test cannot say.
+  std::string ResolvedParametersText(const nlohmann::json& parameters) const;
   // Puts a batch's runs in the order they should start: the longest first, by the test's
   // `estimated_cost` (VirtualTest::Estimate; a stable order where it gives none), so that the
   // batch ends on its short runs and the jobs or ranks finish together (the longest-processing-

@@ -46,6 +46,11 @@ struct EvaluationRecord {
   EvaluationStatus status = EvaluationStatus::kOk;  // kFailed when no replicate succeeded
   std::string message;
   double wall_seconds = 0.0;
+  // The test's options as its runs used them, every default filled in
+  // (VirtualTest::ResolvedParameters), as compact JSON: what the reports read a run's settings
+  // from. The same for every replicate (the seed is not an option). "" in a record written
+  // before the store kept them. Not part of Key().
+  std::string resolved_parameters;
 
   // Cache key: the point (bit-exact), the replicate seeds and the fidelity (confirmation
   // phases apart from screening ones). Re-running or resuming a study answers a finished

@@ -132,6 +132,7 @@ void EncodeEvaluation(const EvaluationRecord& record, ByteWriter& writer) {
   writer.PutF64(record.wall_seconds);
   writer.PutU64(record.replicates.size());
   for (const ReplicateResult& replicate : record.replicates) EncodeReplicate(replicate, writer);
+  writer.PutString(record.resolved_parameters);  // journal format 3
 }
 
 EvaluationRecord DecodeEvaluation(ByteReader& reader) {
@@ -149,6 +150,8 @@ EvaluationRecord DecodeEvaluation(ByteReader& reader) {
   record.wall_seconds = reader.GetF64();
   record.replicates.resize(reader.GetCount(8));
   for (ReplicateResult& replicate : record.replicates) replicate = DecodeReplicate(reader);
+  // Format 3 appends the resolved parameters; a record of an older journal ends before them.
+  if (!reader.AtEnd()) record.resolved_parameters = reader.GetString();
   return record;
 }
 
@@ -202,8 +205,9 @@ namespace interlock {
 namespace {
 
 constexpr const char* kJournalFormat = "interlock-journal";
-// 2 added the kReplicate record; a version-1 journal is read (and resumed) as it is.
-constexpr std::uint32_t kJournalFormatVersion = 2;
+// 2 added the kReplicate record, 3 the evaluation's resolved parameters (at the end of its
+// record); a journal of an earlier version is read (and resumed) as it is.
+constexpr std::uint32_t kJournalFormatVersion = 3;
 
 }  // namespace
 

@@ -150,6 +150,9 @@ EvaluationRecord ReadEvaluation(hid_t parent, const std::string& name) {
   record.wall_seconds = ReadDoubleAttribute(group.get(), "wall_seconds");
   record.point = ReadDoubles(group.get(), "point");
   record.labels = ReadStrings(group.get(), "labels");
+  if (LinkExists(group.get(), "resolved_parameters")) {
+    record.resolved_parameters = ReadScalarString(group.get(), "resolved_parameters");
+  }
   const std::int64_t replicate_count = ReadInt64Attribute(group.get(), "replicate_count");
   if (replicate_count < 0 || replicate_count > 1000000) {
     throw StoreError("evaluation " + name + " has replicate_count " +

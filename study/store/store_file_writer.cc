@@ -85,6 +85,11 @@ void WriteSummary(hid_t object, const EvaluationRecord& record) {
   WriteAttribute(object, "key", record.Key());
   WriteDataset(object, "point", record.point);
   WriteDataset(object, "labels", record.labels);
+  // A dataset, not an attribute: a test's options (inline clump templates) may outgrow the
+  // 64 KiB of an attribute. Absent in stores written before they were recorded.
+  if (!record.resolved_parameters.empty()) {
+    WriteScalarString(object, "resolved_parameters", record.resolved_parameters);
+  }
 }
 
 void WriteEvaluation(hid_t parent, const EvaluationRecord& record) {

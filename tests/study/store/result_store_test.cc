@@ -101,6 +101,12 @@ EvaluationRecord MakeRecord(std::int64_t i, std::size_t series_rows = 4, int rep
   }
   SummarizeReplicates(record);
   record.wall_seconds = 0.5 + static_cast<double>(i);
+  // Every other record keeps no options, as a record of a store written before they were kept.
+  if (i % 2 == 0) {
+    record.resolved_parameters =
+        R"({"fines_mass_fraction":0.4,"geogrid":{"product":"TX190L"},"seed_index":)" +
+        std::to_string(i) + "}";
+  }
   return record;
 }
 
@@ -139,6 +145,8 @@ std::string Difference(const EvaluationRecord& a, const EvaluationRecord& b) {
     out << "message";
   else if (!SameBits(a.wall_seconds, b.wall_seconds))
     out << "wall_seconds";
+  else if (a.resolved_parameters != b.resolved_parameters)
+    out << "resolved_parameters";
   else if (a.replicates.size() != b.replicates.size())
     out << "replicate count";
   else {
