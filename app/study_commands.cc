@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "reports/tables.h"
 #include "app/commands.h"
 #include "app/stop_signals.h"
 #include "app/store_errors.h"
@@ -16,6 +15,7 @@
 #include "study/protocols/registry.h"
 #include "study/runner/design_space_check.h"
 #include "study/runner/mpi_session.h"
+#include "study/runner/study_report.h"
 #include "study/runner/study_runner.h"
 #include "study/runner/task_runner.h"
 
@@ -117,7 +117,7 @@ StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs
     throw ExitCode{kExitRunFailed};
   }
   const std::unique_ptr<ResultStore> store = ResultStore::OpenReadOnly(outcome.store_path);
-  const ReportFiles report = WriteReportTables(*store, options.out_dir + "/report");
+  const ReportFiles report = WriteReportTables(*store, &spec, options.out_dir + "/report");
   if (!a.quiet) {
     fmt::print("{}: {} evaluations ({} computed, {} from the store) in {:.2f} s\n", spec.name,
                outcome.evaluations, outcome.computed, outcome.reused, outcome.wall_seconds);

@@ -13,7 +13,7 @@ namespace {
 
 using report_stats::Mm;
 using report_stats::Of;
-using report_stats::Parameter;
+using report_stats::Number;
 using report_stats::Percent;
 using report_stats::Product;
 using report_stats::Stat;
@@ -33,12 +33,16 @@ std::string Fraction(const Stat& s) {
   return fmt::format("{:.3f}", s.mean);
 }
 
+// An option's value to three figures, "-" when the store does not say.
+std::string Figure(double x) { return std::isfinite(x) ? fmt::format("{:.3g}", x) : "-"; }
+
 }  // namespace
 
 const ThesisCyclicResult* FindThesisCase(const std::string& product, double dmax_over_rib,
                                          double size_ratio, double fines_mass_fraction) {
-  if (product != "TX190L" || std::abs(size_ratio - 2.1) > 1e-6 ||
-      std::abs(fines_mass_fraction - 0.4) > 1e-6) {
+  // Written so that an unknown (NaN) figure matches no case.
+  if (product != "TX190L" || !(std::abs(size_ratio - 2.1) <= 1e-6) ||
+      !(std::abs(fines_mass_fraction - 0.4) <= 1e-6)) {
     return nullptr;
   }
   for (const ThesisCyclicResult& t : kThesis) {
@@ -47,13 +51,19 @@ const ThesisCyclicResult* FindThesisCase(const std::string& product, double dmax
   return nullptr;
 }
 
+const ThesisCyclicResult* ThesisCaseOf(const StudySpec& spec, const EvaluationRecord& e) {
+  return FindThesisCase(report_stats::Text(spec, e, "/geogrid/product"),
+                        Number(spec, e, "/dmax_over_rib"), Number(spec, e, "/size_ratio"),
+                        Number(spec, e, "/fines_mass_fraction"));
+}
+
 void WriteCyclicTable(const ResultStore& store, const StudySpec& spec, const std::string& directory,
                       ReportFiles& files) {
   const std::string md_path = directory + "/cyclic.md";
   const std::string csv_path = directory + "/cyclic.csv";
   std::ofstream md(md_path), csv(csv_path);
   if (!md || !csv) throw StoreError("cannot write '" + md_path + "' or '" + csv_path + "'");
-  const std::string product = Product(spec);
+  const std::string product = Product(store, spec);
   md << fmt::format(
       "# Cyclic plate load test: {} ({} geogrid)\n\n"
       "Rut = drop of the plate centre below its height at first contact, read when the plate's "
@@ -73,10 +83,11 @@ void WriteCyclicTable(const ResultStore& store, const StudySpec& spec, const std
          "geogrid_benefit_extrapolated,thesis_rut,thesis_rut_unstabilized,layer_porosity,"
          "layer_porosity_unstabilized\n";
   for (const EvaluationRecord& e : store.evaluations()) {
-    const double dmax_over_rib = Parameter(spec, e, "dmax_over_rib", 0.5);
-    const double size_ratio = Parameter(spec, e, "size_ratio", 2.1);
-    const double fines = Parameter(spec, e, "fines_mass_fraction", 0.4);
-    const ThesisCyclicResult* thesis = FindThesisCase(product, dmax_over_rib, size_ratio, fines);
+    // What each evaluation ran with, from its resolved options (no default repeated here).
+    const double dmax_over_rib = Number(spec, e, "/dmax_over_rib");
+    const double size_ratio = Number(spec, e, "/size_ratio");
+    const double fines = Number(spec, e, "/fines_mass_fraction");
+    const ThesisCyclicResult* thesis = ThesisCaseOf(spec, e);
     const Stat rut = Of(e, "rut"), bare = Of(e, "rut_unstabilized");
     const Stat benefit = Of(e, "geogrid_benefit"), cycles = Of(e, "cycles_run");
     const Stat dmax = Of(e, "coarse_diameter");
@@ -92,9 +103,10 @@ void WriteCyclicTable(const ResultStore& store, const StudySpec& spec, const std
       t_bare = fmt::format("{:.1f}", 1e3 * thesis->rut_unstabilized);
       t_benefit = fmt::format("{:.0f}", 100 * (1.0 - thesis->rut_stabilized / thesis->rut_unstabilized));
     }
-    md << fmt::format("| {} | {:.3g} | {:.1f} | {:.3g} | {:.3g} | {} | {} | {:.0f} | {} | {} | {} | "
+    md << fmt::format("| {} | {} | {:.1f} | {} | {} | {} | {} | {:.0f} | {} | {} | {} | "
                       "{} | {} | {} | {} | {} | {} | {} |\n",
-                      name, dmax_over_rib, 1e3 * dmax.mean, size_ratio, fines, Fraction(porosity),
+                      name, Figure(dmax_over_rib), 1e3 * dmax.mean, Figure(size_ratio),
+                      Figure(fines), Fraction(porosity),
                       Fraction(bare_porosity), cycles.mean, rut.n,
                       Mm(rut), Mm(bare), Percent(benefit), Mm(rut_x), Mm(bare_x),
                       Percent(benefit_x), t_rut, t_bare, t_benefit);

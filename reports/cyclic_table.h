@@ -22,6 +22,9 @@ struct ThesisCyclicResult {
 };
 const ThesisCyclicResult* FindThesisCase(const std::string& product, double dmax_over_rib,
                                          double size_ratio, double fines_mass_fraction);
+// The thesis case evaluation e ran, from the options it ran with (report_stats::Option), or
+// nullptr.
+const ThesisCyclicResult* ThesisCaseOf(const StudySpec& spec, const EvaluationRecord& e);
 
 // Writes the two files into `directory` and lists them in `files`. Throws StoreError on I/O
 // failure.

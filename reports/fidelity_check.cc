@@ -157,7 +157,7 @@ void WriteFidelityCheck(const ResultStore& store, const StudySpec& spec,
       "optimization screening with k cycles can only be as good as this ranking.\n\n"
       "| k [cycles] | ρ, rut after k | same best | ρ, power law of 1..k at {} | same best |\n"
       "|---|---|---|---|---|\n",
-      store.study_name(), report_stats::Product(spec), check.last_cycle, check.evaluations.size(),
+      store.study_name(), report_stats::Product(store, spec), check.last_cycle, check.evaluations.size(),
       fmt::join(check.evaluations, ", "), check.last_cycle);
   const auto rho = [](double v) { return std::isfinite(v) ? fmt::format("{:.2f}", v) : "-"; };
   for (const FidelityRanking& r : check.rankings) {

@@ -18,7 +18,6 @@ namespace {
 
 using report_stats::Mm;
 using report_stats::Of;
-using report_stats::Parameter;
 using report_stats::Percent;
 using report_stats::Stat;
 
@@ -44,12 +43,24 @@ nlohmann::json FidelityParameters(const StudySpec& spec, bool confirmation) {
   return p;
 }
 
-std::string FidelityText(const StudySpec& spec, bool confirmation) {
+// The cycles of a fidelity as its runs used them: the first of its evaluations that recorded
+// its options; else what the study gave (a store written before they were kept); "-" when
+// neither says.
+std::string FidelityCycles(const ResultStore& store, const StudySpec& spec, bool confirmation) {
+  for (const EvaluationRecord& e : store.evaluations()) {
+    if (IsConfirmationPhase(e.phase) != confirmation || e.resolved_parameters.empty()) continue;
+    const double cycles = report_stats::Number(spec, e, "/cycles");
+    if (std::isfinite(cycles)) return fmt::format("{}", cycles);
+  }
   const nlohmann::json p = FidelityParameters(spec, confirmation);
+  return p.contains("cycles") && p.at("cycles").is_number() ? p.at("cycles").dump() : "-";
+}
+
+std::string FidelityText(const ResultStore& store, const StudySpec& spec, bool confirmation) {
   const int replicates = confirmation && spec.confirm.replicates > 0 ? spec.confirm.replicates
                                                                      : spec.replicates.count;
   std::string text = confirmation ? "confirmation" : "screening";
-  if (IsCyclic(spec)) text += fmt::format(" ({} cycles", p.value("cycles", 500));
+  if (IsCyclic(spec)) text += fmt::format(" ({} cycles", FidelityCycles(store, spec, confirmation));
   else text += " (";
   text += fmt::format("{}{} replicate(s))", IsCyclic(spec) ? ", " : "", replicates);
   return text;
@@ -66,17 +77,16 @@ const std::string& ObjectiveMetric(const StudySpec& spec, bool confirmation) {
 std::string GradationText(const StudySpec& spec, const EvaluationRecord& e) {
   if (!IsCyclic(spec)) return "";
   const Stat dmax = Of(e, "coarse_diameter"), dmin = Of(e, "fine_diameter");
-  const double fines = Parameter(spec, e, "fines_mass_fraction", 0.4);
+  const double fines = report_stats::Number(spec, e, "/fines_mass_fraction");
   if (!std::isfinite(dmax.mean)) return "";
-  return fmt::format("Dmax {:.1f} mm, Dmin {:.1f} mm, {:.0f} % fines by mass", 1e3 * dmax.mean,
-                     1e3 * dmin.mean, 100 * fines);
+  return fmt::format("Dmax {:.1f} mm, Dmin {:.1f} mm, {} % fines by mass", 1e3 * dmax.mean,
+                     1e3 * dmin.mean,
+                     std::isfinite(fines) ? fmt::format("{:.0f}", 100 * fines) : "-");
 }
 
 const ThesisCyclicResult* ThesisOf(const StudySpec& spec, const EvaluationRecord& e) {
   if (!IsCyclic(spec)) return nullptr;
-  return FindThesisCase(report_stats::Product(spec), Parameter(spec, e, "dmax_over_rib", 0.5),
-                        Parameter(spec, e, "size_ratio", 2.1),
-                        Parameter(spec, e, "fines_mass_fraction", 0.4));
+  return ThesisCaseOf(spec, e);
 }
 
 std::string ReferenceName(const StudySpec& spec, const EvaluationRecord& e) {
@@ -170,19 +180,14 @@ std::string BestDesignLine(const ResultStore& store, const StudySpec& spec) {
   const bool confirmed = IsConfirmationPhase(e.phase);
   const std::string metric = ObjectiveMetric(spec, confirmed);
   std::string line = fmt::format("{} -> {} = {:.4g} ± {:.2g} ({})", PointText(spec, e.point), metric,
-                                 e.objective, e.std_error, FidelityText(spec, confirmed));
+                                 e.objective, e.std_error, FidelityText(store, spec, confirmed));
   if (const std::string g = GradationText(spec, e); !g.empty()) line += "; " + g;
   return line;
 }
 
-void WriteOptimizationReport(const ResultStore& store, const StudySpec& spec,
-                             const std::string& directory, ReportFiles& files) {
-  if (spec.kind != StudyKind::kOptimize) return;
-  const std::vector<EvaluationRecord>& all = store.evaluations();
-  const std::string md_path = directory + "/optimization.md";
-  const std::string csv_path = directory + "/optimization.csv";
-  std::string md;
-  const bool cyclic = IsCyclic(spec);
+namespace {
+
+void AddHeader(std::string& md, const ResultStore& store, const StudySpec& spec) {
   Add(md, "# Optimization: {}\n\n", spec.name);
   if (!store.finished()) Add(md, "**The study is still running or was interrupted: what follows is what is finished.**\n\n");
   Add(md, "Objective: {} {} (screening){}.\n\n",
@@ -190,21 +195,22 @@ void WriteOptimizationReport(const ResultStore& store, const StudySpec& spec,
       ObjectiveMetric(spec, false),
       spec.confirm.best > 0 ? fmt::format("; {} at the confirmation", ObjectiveMetric(spec, true)) : "");
   Add(md, "## Fidelities\n\n| fidelity | where its figures appear |\n|---|---|\n");
-  Add(md, "| {} | the ranking and the sensitivity below (phases design, search) |\n", FidelityText(spec, false));
+  Add(md, "| {} | the ranking and the sensitivity below (phases design, search) |\n", FidelityText(store, spec, false));
   if (spec.confirm.best > 0 || !spec.confirm.references.empty()) {
     Add(md, "| {} | the best design and the confirmed and reference designs (phases confirm, reference) |\n",
-        FidelityText(spec, true));
+        FidelityText(store, spec, true));
   }
+}
 
-  // --- the best ---
+void AddBest(std::string& md, const ResultStore& store, const StudySpec& spec,
+             const EvaluationRecord* best) {
+  const bool cyclic = IsCyclic(spec);
   Add(md, "\n## Best design\n\n");
-  const std::int64_t best_index = store.best_index();
-  const EvaluationRecord* best = best_index >= 0 ? &all.at(static_cast<std::size_t>(best_index)) : nullptr;
   if (!best) {
     Add(md, "No design has succeeded yet.\n");
   } else {
     const bool confirmed = IsConfirmationPhase(best->phase);
-    Add(md, "Evaluation {} ({}): {}\n\n", best->index, FidelityText(spec, confirmed), PointText(spec, best->point));
+    Add(md, "Evaluation {} ({}): {}\n\n", best->index, FidelityText(store, spec, confirmed), PointText(spec, best->point));
     Add(md, "- {} = {:.6g} ± {:.3g} (standard error over {} replicate(s))\n", ObjectiveMetric(spec, confirmed),
         best->objective, best->std_error, best->replicates.size());
     if (cyclic) {
@@ -217,14 +223,18 @@ void WriteOptimizationReport(const ResultStore& store, const StudySpec& spec,
           Mm(Of(*best, "giroud_han_rut")), Mm(Of(*best, "giroud_han_rut_unstabilized")));
     }
   }
+}
 
-  // --- confirmed and reference designs ---
+void AddConfirmed(std::string& md, const ResultStore& store, const StudySpec& spec,
+                  const EvaluationRecord* best) {
+  const std::vector<EvaluationRecord>& all = store.evaluations();
+  const bool cyclic = IsCyclic(spec);
   std::vector<const EvaluationRecord*> confirmed;
   for (const EvaluationRecord& r : all) {
     if (IsConfirmationPhase(r.phase)) confirmed.push_back(&r);
   }
   if (!confirmed.empty()) {
-    Add(md, "\n## Confirmed and reference designs ({})\n\n", FidelityText(spec, true));
+    Add(md, "\n## Confirmed and reference designs ({})\n\n", FidelityText(store, spec, true));
     Add(md, "| evaluation | design | point | {} | status |{}\n|---|---|---|---|---|{}\n",
         ObjectiveMetric(spec, true),
         cyclic ? " rut [mm] | rut without geogrid [mm] | thesis with / without [mm] | Giroud-Han with / without [mm] |" : "",
@@ -270,8 +280,11 @@ void WriteOptimizationReport(const ResultStore& store, const StudySpec& spec,
       }
     }
   }
+}
 
-  // --- every screened design ranked ---
+void AddScreened(std::string& md, const ResultStore& store, const StudySpec& spec) {
+  const std::vector<EvaluationRecord>& all = store.evaluations();
+  const bool cyclic = IsCyclic(spec);
   std::vector<const EvaluationRecord*> screened;
   for (const EvaluationRecord& r : all) {
     if (!IsConfirmationPhase(r.phase)) screened.push_back(&r);
@@ -281,7 +294,7 @@ void WriteOptimizationReport(const ResultStore& store, const StudySpec& spec,
     if (ao != bo) return ao;
     return ao && Minimized(spec, *a) < Minimized(spec, *b);
   });
-  Add(md, "\n## Screened designs, best first ({})\n\n", FidelityText(spec, false));
+  Add(md, "\n## Screened designs, best first ({})\n\n", FidelityText(store, spec, false));
   Add(md, "| rank | evaluation | phase | point | {} | status |{}\n|---|---|---|---|---|---|{}\n",
       ObjectiveMetric(spec, false), cyclic ? " rut [mm] | rut without [mm] | particles |" : "",
       cyclic ? "---|---|---|" : "");
@@ -298,9 +311,12 @@ void WriteOptimizationReport(const ResultStore& store, const StudySpec& spec,
     }
     Add(md, "\n");
   }
+}
 
-  // --- sensitivity ---
-  Add(md, "\n## Sensitivity around the optimum ({})\n\n", FidelityText(spec, false));
+void AddSensitivity(std::string& md, const ResultStore& store, const StudySpec& spec,
+                    const EvaluationRecord* best) {
+  const std::vector<EvaluationRecord>& all = store.evaluations();
+  Add(md, "\n## Sensitivity around the optimum ({})\n\n", FidelityText(store, spec, false));
   if (best) {
     const SensitivityFit fit = LocalSensitivity(spec, all, best->point);
     if (!fit.ok) {
@@ -316,25 +332,33 @@ void WriteOptimizationReport(const ResultStore& store, const StudySpec& spec,
       }
     }
   }
-  if (cyclic) {
-    const nlohmann::json p = spec.test.parameters;
-    const nlohmann::json gh = p.value("giroud_han", nlohmann::json::object());
-    Add(md, "\n## Continuum baseline\n\nGiroud & Han (2004), the thickness equation inverted for the "
-        "rut of this layer ({} m) under the plate's stop force on its radius, subgrade CBR {}, "
-        "base CBR {}, aperture stability modulus J = {} m·N/° ({}), N_c = 5.71 with the geogrid "
-        "and 3.14 without. The method sees the layer, the load and the geogrid's J, not the "
-        "gradation: where the DEM's ruts differ between gradations, the method cannot follow.\n",
-        p.value("layer_thickness", 0.25), gh.value("subgrade_cbr", 1.7), gh.value("base_cbr", 20.0),
-        gh.value("aperture_stability_modulus", 0.32),
-        gh.contains("aperture_stability_modulus") ? "as configured"
-                                                  : "BX1100's, G&H's calibration; none is published for TriAx");
-  }
+}
 
-  std::ofstream md_file(md_path);
-  md_file << md;
-  if (!md_file) throw StoreError("cannot write " + md_path);
-  files.files.push_back(md_path);
+// The Giroud & Han (2004) baseline, with the layer and the method's inputs the best design ran
+// with (its resolved options).
+void AddContinuumBaseline(std::string& md, const StudySpec& spec, const EvaluationRecord* best) {
+  if (!best) return;
+  const auto figure = [&](const std::string& pointer) {
+    const double x = report_stats::Number(spec, *best, pointer);
+    return std::isfinite(x) ? fmt::format("{}", x) : std::string("-");
+  };
+  const nlohmann::json given = spec.test.parameters.value("giroud_han", nlohmann::json::object());
+  Add(md, "\n## Continuum baseline\n\nGiroud & Han (2004), the thickness equation inverted for the "
+      "rut of this layer ({} m) under the plate's stop force on its radius, subgrade CBR {}, "
+      "base CBR {}, aperture stability modulus J = {} m·N/° ({}), N_c = 5.71 with the geogrid "
+      "and 3.14 without. The method sees the layer, the load and the geogrid's J, not the "
+      "gradation: where the DEM's ruts differ between gradations, the method cannot follow.\n",
+      figure("/layer_thickness"), figure("/giroud_han/subgrade_cbr"),
+      figure("/giroud_han/base_cbr"), figure("/giroud_han/aperture_stability_modulus"),
+      given.contains("aperture_stability_modulus")
+          ? "as configured"
+          : "BX1100's, G&H's calibration; none is published for TriAx");
+}
 
+void WriteOptimizationCsv(const ResultStore& store, const StudySpec& spec,
+                          const std::string& csv_path, ReportFiles& files) {
+  const std::vector<EvaluationRecord>& all = store.evaluations();
+  const bool cyclic = IsCyclic(spec);
   std::ofstream csv(csv_path);
   csv << "index,phase,fidelity,status";
   for (const VariableSpec& v : spec.design.variables) csv << "," << v.name;
@@ -358,6 +382,30 @@ void WriteOptimizationReport(const ResultStore& store, const StudySpec& spec,
   }
   if (!csv) throw StoreError("cannot write " + csv_path);
   files.files.push_back(csv_path);
+}
+
+}  // namespace
+
+void WriteOptimizationReport(const ResultStore& store, const StudySpec& spec,
+                             const std::string& directory, ReportFiles& files) {
+  if (spec.kind != StudyKind::kOptimize) return;
+  const std::vector<EvaluationRecord>& all = store.evaluations();
+  const std::string md_path = directory + "/optimization.md";
+  std::string md;
+  AddHeader(md, store, spec);
+  const std::int64_t best_index = store.best_index();
+  const EvaluationRecord* best =
+      best_index >= 0 ? &all.at(static_cast<std::size_t>(best_index)) : nullptr;
+  AddBest(md, store, spec, best);
+  AddConfirmed(md, store, spec, best);
+  AddScreened(md, store, spec);
+  AddSensitivity(md, store, spec, best);
+  if (IsCyclic(spec)) AddContinuumBaseline(md, spec, best);
+  std::ofstream md_file(md_path);
+  md_file << md;
+  if (!md_file) throw StoreError("cannot write " + md_path);
+  files.files.push_back(md_path);
+  WriteOptimizationCsv(store, spec, directory + "/optimization.csv", files);
 }
 
 }  // namespace interlock

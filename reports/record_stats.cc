@@ -37,32 +37,63 @@ std::string Percent(const Stat& s) {
   return fmt::format("{:.0f}", 100 * s.mean);
 }
 
-// The value of test parameter `name` at this evaluation: a design variable's, else the config's.
-double Parameter(const StudySpec& spec, const EvaluationRecord& e, const std::string& name,
-                 double fallback) {
+namespace {
+
+// The value at `pointer` in `document`, or null.
+nlohmann::json At(const nlohmann::json& document, const std::string& pointer) {
+  try {
+    const nlohmann::json::json_pointer where(pointer);
+    return document.contains(where) ? document.at(where) : nlohmann::json();
+  } catch (const nlohmann::json::exception&) {
+    return nlohmann::json();
+  }
+}
+
+// What a record written before the options were kept can say: the study's own values.
+nlohmann::json GivenOption(const StudySpec& spec, const EvaluationRecord& e,
+                           const std::string& pointer) {
   for (std::size_t i = 0; i < spec.design.variables.size() && i < e.point.size(); ++i) {
     const VariableSpec& v = spec.design.variables[i];
     const std::string path = v.path.empty() ? "/test/parameters/" + v.name : v.path;
-    if (path != "/test/parameters/" + name) continue;
-    if (i < e.labels.size() && !e.labels[i].empty()) {
-      try {
-        return std::stod(e.labels[i]);
-      } catch (const std::exception&) {
-        return fallback;
-      }
+    if (path != "/test/parameters" + pointer) continue;
+    if (v.kind == VariableKind::kCategorical) {
+      const auto k = static_cast<std::size_t>(std::llround(e.point[i]));
+      return k < v.choices.size() ? v.choices[k] : nlohmann::json();
     }
     return e.point[i];
   }
-  const nlohmann::json& p = spec.test.parameters;
-  return p.contains(name) && p.at(name).is_number() ? p.at(name).get<double>() : fallback;
+  return At(spec.test.parameters, pointer);
 }
 
-std::string Product(const StudySpec& spec) {
-  const nlohmann::json& p = spec.test.parameters;
-  if (p.contains("geogrid") && p.at("geogrid").contains("product")) {
-    return p.at("geogrid").at("product").get<std::string>();
+}  // namespace
+
+nlohmann::json Option(const StudySpec& spec, const EvaluationRecord& e,
+                      const std::string& pointer) {
+  if (e.resolved_parameters.empty()) return GivenOption(spec, e, pointer);
+  try {
+    return At(nlohmann::json::parse(e.resolved_parameters), pointer);
+  } catch (const nlohmann::json::exception&) {
+    return GivenOption(spec, e, pointer);
   }
-  return "TX190L";
+}
+
+double Number(const StudySpec& spec, const EvaluationRecord& e, const std::string& pointer) {
+  const nlohmann::json value = Option(spec, e, pointer);
+  return value.is_number() ? value.get<double>() : std::nan("");
+}
+
+std::string Text(const StudySpec& spec, const EvaluationRecord& e, const std::string& pointer) {
+  const nlohmann::json value = Option(spec, e, pointer);
+  return value.is_string() ? value.get<std::string>() : "";
+}
+
+std::string Product(const ResultStore& store, const StudySpec& spec) {
+  for (const EvaluationRecord& e : store.evaluations()) {
+    if (std::string product = Text(spec, e, "/geogrid/product"); !product.empty()) return product;
+  }
+  // No evaluation yet (or none that says): what the study gave.
+  const nlohmann::json given = At(spec.test.parameters, "/geogrid/product");
+  return given.is_string() ? given.get<std::string>() : "";
 }
 
 const TimeSeries* FindSeries(const ReplicateResult& r, const std::string& name) {

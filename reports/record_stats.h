@@ -1,6 +1,6 @@
 // Small helpers the report tables share: a metric's mean and standard error over an
-// evaluation's replicates, millimetre and percent text, and a test parameter's value at an
-// evaluation (a design variable's, else the config's).
+// evaluation's replicates, millimetre and percent text, and a test option's value at an
+// evaluation (from the options the store recorded for it, defaults filled in).
 #pragma once
 
 #include <cmath>
@@ -8,6 +8,7 @@
 
 #include "study/config/study_spec.h"
 #include "study/store/evaluation_record.h"
+#include "study/store/result_store.h"
 
 namespace interlock::report_stats {
 
@@ -25,15 +26,23 @@ std::string Mm(const Stat& s);
 // "33 ± 4" (a fraction shown in percent), "-" when missing.
 std::string Percent(const Stat& s);
 
-// Test parameter `name` at evaluation e: a design variable's value (a categorical one's label
-// read as a number), else /test/parameters/name, else `fallback`.
-double Parameter(const StudySpec& spec, const EvaluationRecord& e, const std::string& name,
-                 double fallback);
+// Test option `pointer` (below the parameters: "/fines_mass_fraction", "/geogrid/product") at
+// evaluation e, as its runs used it: from the record's resolved options (every default filled
+// in by the test, EvaluationRecord::resolved_parameters). A record of a store written before
+// they were kept falls back to what the study gave: the design variable at that path (a
+// categorical one's choice), else the config's parameters. Null when neither says: a report
+// shows "-" then, never a default of its own.
+nlohmann::json Option(const StudySpec& spec, const EvaluationRecord& e, const std::string& pointer);
+// The same as a number; NaN when unknown or not a number.
+double Number(const StudySpec& spec, const EvaluationRecord& e, const std::string& pointer);
+// The same as text ("" when unknown or not a string).
+std::string Text(const StudySpec& spec, const EvaluationRecord& e, const std::string& pointer);
 
 // The replicate's time series called `name`, or nullptr.
 const TimeSeries* FindSeries(const ReplicateResult& r, const std::string& name);
 
-// The geogrid product of a cyclic study ("TX190L" unless the config names another).
-std::string Product(const StudySpec& spec);
+// The geogrid product of a cyclic study: the first evaluation's /geogrid/product that says
+// one, "" when none does.
+std::string Product(const ResultStore& store, const StudySpec& spec);
 
 }  // namespace interlock::report_stats

@@ -165,10 +165,7 @@ void CyclicPlots(const ResultStore& store, const StudySpec& spec, const std::str
       for (double y : s->y) line.y.push_back(1e3 * y);
       chart.series.push_back(line);
     }
-    const ThesisCyclicResult* t = FindThesisCase(
-        report_stats::Product(spec), report_stats::Parameter(spec, *e, "dmax_over_rib", 0.5),
-        report_stats::Parameter(spec, *e, "size_ratio", 2.1),
-        report_stats::Parameter(spec, *e, "fines_mass_fraction", 0.4));
+    const ThesisCyclicResult* t = ThesisCaseOf(spec, *e);
     if (t && show_thesis) {
       chart.series.push_back({fmt::format("thesis {} at 500 (with / without)", t->name),
                               {500.0, 500.0}, {1e3 * t->rut_stabilized, 1e3 * t->rut_unstabilized},

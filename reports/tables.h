@@ -1,5 +1,6 @@
-// Report tables of a study, from its result store alone (DESIGN.md: reports/ reads only the
-// store): DIR/report/evaluations.csv (every evaluation, one row each), evaluations.md (ranked),
+// Report tables of a study, from its result store (DESIGN.md: reports/ reads only the store;
+// the study's structure comes parsed by the caller, the options each evaluation ran with from
+// its record): DIR/report/evaluations.csv (every evaluation, one row each), evaluations.md (ranked),
 // replicates.csv (every replicate's seed, value and status) and summary.md (the study, the best
 // point, calibration target vs achieved, how the search ended).
 #pragma once
@@ -7,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "study/config/study_spec.h"
 #include "study/store/result_store.h"
 
 namespace interlock {
@@ -18,6 +20,11 @@ struct ReportFiles {
 };
 
 // Writes the tables into `directory` (created if missing). Throws StoreError on I/O failure.
-ReportFiles WriteReportTables(const ResultStore& store, const std::string& directory);
+// `spec` is the study the store holds (its variables' names, kind, objective), read by the
+// caller (study/runner/study_report.h reads it from the store's config text); null when it is
+// unknown: then the tables the store alone gives (evaluations, replicates, summary, HTML). What
+// each evaluation ran with comes from its record (its resolved options), not from `spec`.
+ReportFiles WriteReportTables(const ResultStore& store, const StudySpec* spec,
+                              const std::string& directory);
 
 }  // namespace interlock

@@ -4,13 +4,24 @@
 
 #include <filesystem>
 
-#include "reports/tables.h"
+#include "study/runner/study_report.h"  // WriteReportTables of a store
+#include "study/config/config_file.h"
+#include "study/config/study_parser.h"
 #include "tests/reports/report_store_util.h"
 
 namespace interlock {
 namespace {
 
-TEST(CyclicTable, ThesisRutsAndPorositiesBesideTheRun) {
+// The options the cyclic test resolves for a BM50 run (TX190L, PSR 2.1, 40 % fines), as the
+// store records them.
+constexpr const char* kBm50Options =
+    R"({"dmax_over_rib":0.5,"size_ratio":2.1,"fines_mass_fraction":0.4,)"
+    R"("geogrid":{"product":"TX190L"},"cycles":30})";
+
+constexpr const char* kBm50Config = R"({"name": "cyclic-table", "kind": "single", "test": {"name":
+    "cyclic_plate", "parameters": {"dmax_over_rib": 0.5}}})";
+
+EvaluationRecord Bm50Record(const std::string& resolved) {
   EvaluationRecord r;
   r.phase = "single";
   for (const auto& [seed, rut, porosity] : {std::tuple{1, 0.0080, 0.371}, std::tuple{2, 0.0090, 0.373}}) {
@@ -22,20 +33,68 @@ TEST(CyclicTable, ThesisRutsAndPorositiesBesideTheRun) {
     r.replicates.push_back(rep);
   }
   SummarizeReplicates(r);
-  const std::string dir = StoreWith("cyclic-table",
-                                    R"({"name": "cyclic-table", "kind": "single", "test": {"name":
-                                    "cyclic_plate", "parameters": {"dmax_over_rib": 0.5}}})",
-                                    r);
+  r.resolved_parameters = resolved;
+  return r;
+}
+
+TEST(CyclicTable, ThesisRutsAndPorositiesBesideTheRun) {
+  const std::string dir = StoreWith("cyclic-table", kBm50Config, Bm50Record(kBm50Options));
   const auto store = ResultStore::OpenReadOnly(dir);
   WriteReportTables(*store, dir + "/report");
   const std::string md = dir + "/report/cyclic.md";
   ASSERT_TRUE(std::filesystem::exists(md));
-  // BM50 (TX190L, PSR 2.1, 40 % fines are the defaults), two replicates: mean ± standard error.
-  EXPECT_TRUE(Contains(md, "| BM50 | 0.5 | 30.0 |"));
+  // BM50 (TX190L, PSR 2.1, 40 % fines: the options the run recorded), two replicates: mean ±
+  // standard error.
+  EXPECT_TRUE(Contains(md, "| BM50 | 0.5 | 30.0 | 2.1 | 0.4 |"));
+  EXPECT_TRUE(Contains(md, "(TX190L geogrid)"));
   EXPECT_TRUE(Contains(md, "| 0.372 ± 0.001 | 0.366 ± 0.000 | 30 | 2 |"));
   EXPECT_TRUE(Contains(md, "| 8.5 ± 0.5 | 12.0 ± 0.0 | 29 ± 4 |"));
   EXPECT_TRUE(Contains(md, "| 14.2 | 21.2 | 33 |"));
   EXPECT_TRUE(Contains(dir + "/report/cyclic.csv", "layer_porosity,layer_porosity_unstabilized"));
+  std::filesystem::remove_all(dir);
+}
+
+// The table shows what the run used, from its record, and repeats no default: a run the store
+// says had 30 % fines is not the thesis's BM50, whatever the config left out.
+TEST(CyclicTable, ReadsWhatEachRunUsedFromItsRecord) {
+  std::string options = kBm50Options;
+  options.replace(options.find("0.4"), 3, "0.3");
+  const std::string dir = StoreWith("cyclic-resolved", kBm50Config, Bm50Record(options));
+  const auto store = ResultStore::OpenReadOnly(dir);
+  WriteReportTables(*store, dir + "/report");
+  const std::string md = dir + "/report/cyclic.md";
+  EXPECT_TRUE(Contains(md, "| #0 | 0.5 | 30.0 | 2.1 | 0.3 |"));
+  EXPECT_FALSE(Contains(md, "BM50"));
+  // A record of a store written before the options were kept: what the config gave, "-" for
+  // what it left to the test's defaults (the report does not guess them).
+  const std::string old_dir = StoreWith("cyclic-old", kBm50Config, Bm50Record(""));
+  const auto old_store = ResultStore::OpenReadOnly(old_dir);
+  WriteReportTables(*old_store, old_dir + "/report");
+  EXPECT_TRUE(Contains(old_dir + "/report/cyclic.md", "| #0 | 0.5 | 30.0 | - | - |"));
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(old_dir);
+}
+
+// The tables a store's records give need no config: a store whose config text no longer
+// parses (here: not a study at all) still reports its evaluations; the run's options are in
+// its record.
+TEST(CyclicTable, AStoreWhoseConfigDoesNotParseStillHasItsTables) {
+  const std::string dir =
+      StoreWith("cyclic-no-config", R"({"not": "a study"})", Bm50Record(kBm50Options));
+  const auto store = ResultStore::OpenReadOnly(dir);
+  ASSERT_FALSE(StoredStudy(*store));
+  const ReportFiles files = WriteReportTables(*store, dir + "/report");
+  EXPECT_TRUE(Contains(dir + "/report/evaluations.csv", "0,single,"));
+  EXPECT_TRUE(Contains(dir + "/report/summary.md", "## Best point (evaluation 0)"));
+  EXPECT_FALSE(files.files.empty());
+  // With the study known (the caller parsed it elsewhere), the cyclic table comes from the
+  // records alone.
+  std::vector<ConfigIssue> issues;
+  const StudySpec spec = ParseStudy(ParseConfigText(
+      R"({"name": "cyclic-table", "kind": "single", "test": {"name": "cyclic_plate"}})"), issues);
+  ASSERT_TRUE(issues.empty());
+  WriteReportTables(*store, &spec, dir + "/report2");
+  EXPECT_TRUE(Contains(dir + "/report2/cyclic.md", "| BM50 | 0.5 | 30.0 | 2.1 | 0.4 |"));
   std::filesystem::remove_all(dir);
 }
 

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "reports/tables.h"
+#include "study/runner/study_report.h"  // WriteReportTables of a store
 #include "study/config/config_file.h"
 #include "study/config/study_parser.h"
 #include "tests/study/runner/runner_test_util.h"
