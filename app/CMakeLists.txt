@@ -12,6 +12,7 @@ add_executable(interlock
   main.cc
   bench_command.cc
   demo_command.cc
+  describe_command.cc
   morphology_command.cc
   study_commands.cc
   stop_signals.cc

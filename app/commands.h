@@ -22,6 +22,8 @@ struct ExitCode {
 };
 
 void AddBenchCommand(CLI::App& app);
+// describe: the virtual tests, their options and metrics, their parameters' JSON Schema.
+void AddDescribeCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddMorphologyCommand(CLI::App& app);
 // run, check, report; `run` spreads its runs over the MPI session's ranks when it has several.

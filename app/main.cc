@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   interlock::cli::AddBenchCommand(app);
   interlock::cli::AddDemoCommand(app);
+  interlock::cli::AddDescribeCommand(app);
   interlock::cli::AddMorphologyCommand(app);
   interlock::cli::AddStudyCommands(app, &mpi);
   try {
