@@ -6,9 +6,14 @@
 //                                           choices, description) and metrics (with units)
 //   interlock describe TEST --format json   the JSON Schema of its `parameters`
 //                                           (configs/schema/tests/TEST.schema.json)
+//   interlock describe --write-schemas DIR  DIR/TEST.schema.json for every test with a
+//                                           declaration (how configs/schema/tests/ is made;
+//                                           a ctest compares the two, so they cannot go stale)
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 
@@ -23,6 +28,7 @@ namespace {
 struct DescribeArgs {
   std::string test;
   std::string format = "text";
+  std::string schemas_dir;
 };
 
 constexpr const char* kUndeclared = "(its options are not declared yet: see docs/guide.md)";
@@ -63,7 +69,31 @@ void PrintMetrics(const VirtualTest& test) {
   }
 }
 
+// The schema as `--format json` prints it, so that a file written here equals its output.
+std::string SchemaText(const OptionSetBase& options) { return options.JsonSchema().dump(2) + "\n"; }
+
+void WriteSchemas(const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  for (const std::string& n : KnownVirtualTests()) {
+    const std::unique_ptr<VirtualTest> test = MakeVirtualTest(n);
+    const OptionSetBase* options = test ? test->option_set() : nullptr;
+    if (!options) continue;
+    const std::filesystem::path path = std::filesystem::path(dir) / (n + ".schema.json");
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << SchemaText(*options);
+    if (!out) {
+      fmt::print(stderr, "error: cannot write {}\n", path.string());
+      throw ExitCode{kExitRunFailed};
+    }
+    fmt::print("{}\n", path.string());
+  }
+}
+
 void Describe(const DescribeArgs& a) {
+  if (!a.schemas_dir.empty()) {
+    WriteSchemas(a.schemas_dir);
+    return;
+  }
   if (a.test.empty()) {
     if (a.format == "json") {
       fmt::print(stderr, "error: --format json describes one test: interlock describe TEST "
@@ -86,7 +116,7 @@ void Describe(const DescribeArgs& a) {
                  a.test);
       throw ExitCode{kExitBadInput};
     }
-    fmt::print("{}\n", options->JsonSchema().dump(2));
+    fmt::print("{}", SchemaText(*options));
     return;
   }
   fmt::print("{}: {}\n\noptions (test.parameters):\n", a.test,
@@ -106,6 +136,9 @@ void AddDescribeCommand(CLI::App& app) {
   describe->add_option("--format", args->format, "text or json (the JSON Schema)")
       ->check(CLI::IsMember({"text", "json"}))
       ->capture_default_str();
+  describe->add_option("--write-schemas", args->schemas_dir,
+                       "Write DIR/TEST.schema.json for every test with an option declaration "
+                       "(regenerates configs/schema/tests/)");
   describe->callback([args] { Describe(*args); });
 }
 
