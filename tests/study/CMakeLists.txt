@@ -89,6 +89,11 @@ target_link_libraries(virtual_test_tests PRIVATE interlock_virtual_test GTest::g
 gtest_discover_tests(virtual_test_tests DISCOVERY_TIMEOUT 60)
 
 # --- The virtual test protocols (study/protocols/) ---
+# analytic_tests: the analytic test's options (study/protocols/analytic/), milliseconds.
+add_executable(analytic_tests protocols/analytic/analytic_test.cc)
+target_link_libraries(analytic_tests PRIVATE interlock_study GTest::gtest_main)
+gtest_discover_tests(analytic_tests DISCOVERY_TIMEOUT 60)
+
 # cyclic_tests: the cyclic plate test's parts — layer measurements, parameter checks (seconds) —
 # and, under the `long` label, a whole small specimen prepared and loaded.
 add_executable(cyclic_tests
@@ -119,9 +124,11 @@ target_link_libraries(rib_tensile_tests PRIVATE interlock_study GTest::gtest_mai
 target_compile_definitions(rib_tensile_tests PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(rib_tensile_tests DISCOVERY_TIMEOUT 60)
 
-# geogrid_lab_tests: the geogrid lab protocols of thesis §4.4.4 (study/protocols/flexural/,
+# geogrid_lab_tests: the geogrid options they share (study/protocols/shared/) and the geogrid
+# lab protocols of thesis §4.4.4 (study/protocols/flexural/,
 # study/protocols/compression/).
-add_executable(geogrid_lab_tests protocols/geogrid_lab_test.cc protocols/lab_validity_test.cc)
+add_executable(geogrid_lab_tests protocols/geogrid_lab_test.cc protocols/lab_validity_test.cc
+               protocols/shared/geogrid_specimen_test.cc)
 target_link_libraries(geogrid_lab_tests PRIVATE interlock_study GTest::gtest_main)
 gtest_discover_tests(geogrid_lab_tests DISCOVERY_TIMEOUT 60)
 
