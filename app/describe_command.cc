@@ -121,7 +121,14 @@ void Describe(const DescribeArgs& a) {
   }
   fmt::print("{}: {}\n\noptions (test.parameters):\n", a.test,
              options ? options->description() : kUndeclared);
-  if (options) fmt::print("{}", options->DescribeText());
+  if (options) {
+    // DescribeText opens with the description, printed above already.
+    std::string table = options->DescribeText();
+    if (table.rfind(options->description() + "\n", 0) == 0) {
+      table.erase(0, options->description().size() + 1);
+    }
+    fmt::print("{}", table);
+  }
   PrintMetrics(*test);
 }
 
