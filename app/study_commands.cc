@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "reports/tables.h"
 #include "app/commands.h"
 #include "app/stop_signals.h"
 #include "app/store_errors.h"
@@ -14,7 +13,9 @@
 #include "study/config/config_file.h"
 #include "study/config/study_parser.h"
 #include "study/protocols/registry.h"
+#include "study/runner/design_space_check.h"
 #include "study/runner/mpi_session.h"
+#include "study/runner/study_report.h"
 #include "study/runner/study_runner.h"
 #include "study/runner/task_runner.h"
 
@@ -31,14 +32,39 @@ struct RunArgs {
   MpiOptions mpi;  // --worker-timeout, --task-deadline
 };
 
+// Adds to `issues` the test's issues (CheckTestParameters) of a study whose parse found some
+// but left it whole, so that one pass lists a misspelt key, a bad bound and a bad test
+// parameter together. A variable's bad path is listed once (the parser's wording).
+void AddTestIssues(const StudySpec& spec, std::vector<ConfigIssue>& issues) {
+  std::vector<ConfigIssue> more;
+  try {
+    more = CheckTestParameters(spec);
+  } catch (const std::exception&) {
+    return;  // a document the parser refused may not hold the shapes the test checks read
+  }
+  const std::size_t parsed = issues.size();
+  for (ConfigIssue& issue : more) {
+    bool listed = false;
+    for (std::size_t k = 0; k < parsed && !listed; ++k) {
+      listed = issues[k].pointer == issue.pointer &&
+               (issues[k].rule == issue.rule || issue.pointer.ends_with("/path"));
+    }
+    if (!listed) issues.push_back(std::move(issue));
+  }
+}
+
 // Parses and validates a study file; prints every issue and exits 2 on any.
 StudySpec LoadOrExit(const std::string& path, std::string& text) {
   try {
     LoadedConfig loaded = LoadConfigFile(path);
     text = loaded.text;
     std::vector<ConfigIssue> issues;
-    StudySpec spec = ParseStudy(loaded.document, issues);
-    if (!issues.empty()) throw ConfigError(path, issues);
+    bool whole = false;
+    StudySpec spec = ParseStudy(loaded.document, issues, &whole);
+    if (!issues.empty()) {
+      if (whole) AddTestIssues(spec, issues);
+      throw ConfigError(path, issues);
+    }
     return spec;
   } catch (const ConfigError& e) {
     fmt::print(stderr, "{}\n", e.what());
@@ -91,7 +117,7 @@ StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs
     throw ExitCode{kExitRunFailed};
   }
   const std::unique_ptr<ResultStore> store = ResultStore::OpenReadOnly(outcome.store_path);
-  const ReportFiles report = WriteReportTables(*store, options.out_dir + "/report");
+  const ReportFiles report = WriteReportTables(*store, &spec, options.out_dir + "/report");
   if (!a.quiet) {
     fmt::print("{}: {} evaluations ({} computed, {} from the store) in {:.2f} s\n", spec.name,
                outcome.evaluations, outcome.computed, outcome.reused, outcome.wall_seconds);

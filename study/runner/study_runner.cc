@@ -15,6 +15,7 @@
 #include "optimizers/doe.h"
 #include "optimizers/nlopt_search.h"
 #include "study/protocols/registry.h"
+#include "study/runner/design_space_check.h"
 #include "study/runner/evaluator.h"
 #include "study/runner/prerun_constraints.h"
 #include "study/runner/progress.h"
@@ -116,31 +117,6 @@ std::vector<PlannedPoint> PlannedPoints(const StudySpec& spec) {
 }
 
 namespace {
-
-// The test a study names, or a ConfigError listing those that exist.
-std::unique_ptr<VirtualTest> MakeTestOrThrow(const StudySpec& spec) {
-  std::unique_ptr<VirtualTest> test = MakeVirtualTest(spec.test.name);
-  if (!test) {
-    std::string known;
-    for (const std::string& n : KnownVirtualTests()) known += (known.empty() ? "" : ", ") + n;
-    throw ConfigError("", {{"/test/name", "\"" + spec.test.name + "\"",
-                            "this virtual test is not available yet (available: " + known + ")"}});
-  }
-  return test;
-}
-
-// Every design variable sets a test parameter; a ConfigError otherwise.
-void RequireVariablePathsInParameters(const StudySpec& spec) {
-  std::vector<ConfigIssue> issues;
-  for (std::size_t i = 0; i < spec.design.variables.size(); ++i) {
-    const std::string path = VariablePath(spec.design.variables[i]);
-    if (path.rfind("/test/parameters/", 0) != 0) {
-      issues.push_back({"/design/variables/" + std::to_string(i) + "/path", "\"" + path + "\"",
-                        "must point inside /test/parameters"});
-    }
-  }
-  if (!issues.empty()) throw ConfigError("", issues);
-}
 
 // The metric a study optimizes, calibrates or (single, sweep) reports first.
 std::string StudyMetric(const StudySpec& spec, const VirtualTest& test) {
@@ -284,10 +260,12 @@ void CheckPrerunFeasibility(const StudySpec& spec, const PrerunConstraints& prer
 }  // namespace
 
 void CheckBeforeRun(const StudySpec& spec) {
-  const std::unique_ptr<VirtualTest> test = MakeTestOrThrow(spec);
-  RequireVariablePathsInParameters(spec);
+  // The test, the variables' paths, and the test's Check() at the start point and at every
+  // value of every design variable (design_space_check.h).
+  std::vector<ConfigIssue> issues = CheckTestParameters(spec);
+  const std::unique_ptr<VirtualTest> test = MakeVirtualTest(spec.test.name);
+  if (!test) throw ConfigError("", issues);
   const nlohmann::json initial_parameters = ParametersAt(spec, StartPoint(spec));
-  std::vector<ConfigIssue> issues = test->Check(initial_parameters, "/test/parameters");
   const std::string metric = StudyMetric(spec, *test);
   const std::string metric_pointer =
       spec.kind == StudyKind::kCalibrate ? "/calibrate/metric" : "/objective/metric";

@@ -20,7 +20,7 @@ target_compile_definitions(config_tests PRIVATE
 gtest_discover_tests(config_tests DISCOVERY_TIMEOUT 60)
 
 # store_tests: the result store (study/store/).
-add_executable(store_tests store/result_store_test.cc)
+add_executable(store_tests store/result_store_test.cc store/record_codec_test.cc)
 target_link_libraries(store_tests PRIVATE interlock_store GTest::gtest_main)
 gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)
 
@@ -146,6 +146,7 @@ add_executable(runner_tests
   runner/study_runner_test.cc
   runner/optimize_stages_test.cc
   runner/surrogate_study_test.cc
+  runner/resolved_options_test.cc
 )
 target_link_libraries(runner_tests PRIVATE interlock_study interlock_reports GTest::gtest_main)
 # surrogate_study_test.cc also runs a study through the executable (resume after kill -9).
