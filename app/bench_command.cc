@@ -25,7 +25,7 @@
 #include "optimizers/doe.h"
 #include "optimizers/nlopt_search.h"
 #include "optimizers/surrogate_search.h"
-#include "study/runner/study_report.h"  // WriteReportTables of a store
+#include "app/study_report.h"  // WriteReportTables of a store
 #include "app/commands.h"
 #include "study/config/config_file.h"
 #include "study/config/study_parser.h"

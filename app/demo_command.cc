@@ -14,7 +14,7 @@
 
 #include "app/default_study_text.h"
 #include "reports/optimization_report.h"
-#include "study/runner/study_report.h"  // WriteReportTables of a store
+#include "app/study_report.h"  // WriteReportTables of a store
 #include "app/commands.h"
 #include "app/stop_signals.h"
 #include "app/store_errors.h"

@@ -20,7 +20,7 @@
 #include "app/commands.h"
 #include "study/protocols/registry.h"
 #include "study/virtual_test/option_set.h"
-#include "study/virtual_test/virtual_test.h"
+#include "study/virtual_test/interface.h"
 
 namespace interlock::cli {
 namespace {

@@ -15,7 +15,7 @@
 #include "study/protocols/registry.h"
 #include "study/runner/design_space_check.h"
 #include "study/runner/mpi_session.h"
-#include "study/runner/study_report.h"
+#include "app/study_report.h"
 #include "study/runner/study_runner.h"
 #include "study/runner/task_runner.h"
 

@@ -48,7 +48,6 @@ add_library(interlock_study
   runner/prerun_constraints.cc
   runner/progress.cc
   runner/study_design.cc
-  runner/study_report.cc
   runner/study_runner.cc
   runner/surrogate_stage.cc
   runner/task_runner.cc
@@ -59,8 +58,6 @@ add_dependencies(interlock_study interlock_version)
 target_link_libraries(interlock_study PUBLIC interlock_virtual_test interlock_engine
                       interlock_config interlock_store interlock_optimizers interlock_lab_metrics
                       interlock_design_methods fmt::fmt)
-# The stored study's report (runner/study_report.cc) parses the store's config for reports/.
-target_link_libraries(interlock_study PUBLIC interlock_reports)
 # Lab libraries built from their own folders when present.
 foreach(component interlock_geogrid interlock_clumps interlock_morphology interlock_gradation)
   if(TARGET ${component})

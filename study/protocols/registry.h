@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "study/virtual_test/virtual_test.h"
+#include "study/virtual_test/interface.h"
 
 namespace interlock {
 

@@ -11,7 +11,7 @@
 #include "study/protocols/registry.h"
 #include "study/runner/study_design.h"
 #include "study/text/json_text.h"
-#include "study/virtual_test/virtual_test.h"
+#include "study/virtual_test/interface.h"
 
 namespace interlock {
 namespace {

@@ -19,7 +19,7 @@
 #include "study/runner/progress.h"
 #include "study/runner/task_runner.h"
 #include "study/store/result_store.h"
-#include "study/virtual_test/virtual_test.h"
+#include "study/virtual_test/interface.h"
 
 namespace interlock {
 

@@ -10,7 +10,7 @@
 
 #include "optimizers/doe.h"
 #include "study/config/study_spec.h"
-#include "study/virtual_test/virtual_test.h"
+#include "study/virtual_test/interface.h"
 
 namespace interlock {
 

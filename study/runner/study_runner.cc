@@ -23,7 +23,7 @@
 #include "study/runner/surrogate_stage.h"
 #include "study/runner/task_runner.h"
 #include "study/version.h"
-#include "study/virtual_test/virtual_test.h"
+#include "study/virtual_test/interface.h"
 
 namespace interlock {
 namespace {

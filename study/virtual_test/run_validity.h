@@ -20,7 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "study/virtual_test/parameter_reader.h"
-#include "study/virtual_test/virtual_test.h"
+#include "study/virtual_test/interface.h"
 
 namespace interlock {
 

@@ -9,7 +9,7 @@ add_executable(cli_tests
   cli_validity_test.cc
   mpi_fault_test.cc
 )
-target_link_libraries(cli_tests PRIVATE interlock_study interlock_reports GTest::gtest_main)
+target_link_libraries(cli_tests PRIVATE interlock_study interlock_study_report GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE INTERLOCK_CLI="$<TARGET_FILE:interlock>"
                            INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # mpirun for the MPI test (OpenMPI from scripts/setup-deps); empty if MPI was not found.

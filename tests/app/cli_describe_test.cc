@@ -7,8 +7,8 @@
 
 #include "study/protocols/registry.h"
 #include "study/virtual_test/option_set.h"
-#include "study/virtual_test/virtual_test.h"
-#include "tests/app/cli_util.h"
+#include "study/virtual_test/interface.h"
+#include "tests/support/cli_util.h"
 
 namespace interlock {
 namespace {

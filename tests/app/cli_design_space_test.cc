@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "tests/app/cli_util.h"
+#include "tests/support/cli_util.h"
 
 namespace interlock {
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/app/cli_util.h"
+#include "tests/support/cli_util.h"
 
 namespace interlock {
 namespace {

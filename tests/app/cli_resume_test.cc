@@ -19,7 +19,7 @@
 
 #include "study/store/journal.h"
 #include "study/store/result_store.h"
-#include "tests/app/cli_util.h"
+#include "tests/support/cli_util.h"
 
 namespace interlock {
 namespace {

@@ -18,7 +18,7 @@
 #include <thread>
 
 #include "study/store/result_store.h"
-#include "tests/app/cli_util.h"
+#include "tests/support/cli_util.h"
 
 namespace interlock {
 namespace {

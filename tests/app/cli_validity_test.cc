@@ -14,8 +14,8 @@
 #include <string>
 
 #include "study/store/result_store.h"
-#include "tests/app/cli_util.h"
-#include "tests/study/runner/runner_test_util.h"
+#include "tests/support/cli_util.h"
+#include "tests/support/runner_test_util.h"
 
 namespace interlock {
 namespace {

@@ -9,5 +9,5 @@ add_executable(report_tests
   study_plots_test.cc
   summary_table_test.cc
 )
-target_link_libraries(report_tests PRIVATE interlock_study interlock_reports GTest::gtest_main)
+target_link_libraries(report_tests PRIVATE interlock_study interlock_study_report GTest::gtest_main)
 gtest_discover_tests(report_tests DISCOVERY_TIMEOUT 60)

@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "study/runner/study_report.h"  // WriteReportTables of a store
+#include "app/study_report.h"  // WriteReportTables of a store
 #include "study/config/config_file.h"
 #include "study/config/study_parser.h"
 #include "tests/reports/report_store_util.h"

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "study/runner/study_report.h"  // WriteReportTables of a store
+#include "app/study_report.h"  // WriteReportTables of a store
 #include "study/config/config_file.h"
 #include "study/config/study_parser.h"
 #include "study/store/result_store.h"

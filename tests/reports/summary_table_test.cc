@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "study/runner/study_report.h"  // WriteReportTables of a store
+#include "app/study_report.h"  // WriteReportTables of a store
 #include "tests/reports/report_store_util.h"
 
 namespace interlock {

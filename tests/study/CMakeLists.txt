@@ -148,7 +148,7 @@ add_executable(runner_tests
   runner/surrogate_study_test.cc
   runner/resolved_options_test.cc
 )
-target_link_libraries(runner_tests PRIVATE interlock_study interlock_reports GTest::gtest_main)
+target_link_libraries(runner_tests PRIVATE interlock_study interlock_study_report GTest::gtest_main)
 # surrogate_study_test.cc also runs a study through the executable (resume after kill -9).
 target_compile_definitions(runner_tests PRIVATE INTERLOCK_CLI="$<TARGET_FILE:interlock>"
                            INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

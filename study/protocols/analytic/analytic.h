@@ -11,7 +11,7 @@
 // and "estimated_cost", the run's delay_s (what orders a batch's runs, longest first).
 #pragma once
 
-#include "study/virtual_test/typed_virtual_test.h"
+#include "study/virtual_test/typed_interface.h"
 
 namespace interlock {
 

@@ -14,7 +14,7 @@
 #pragma once
 
 #include "study/protocols/cyclic_plate/cyclic_plate_options.h"
-#include "study/virtual_test/typed_virtual_test.h"
+#include "study/virtual_test/typed_interface.h"
 
 namespace interlock {
 

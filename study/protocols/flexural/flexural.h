@@ -88,7 +88,7 @@
 #include <optional>
 
 #include "study/protocols/shared/geogrid_specimen.h"
-#include "study/virtual_test/typed_virtual_test.h"
+#include "study/virtual_test/typed_interface.h"
 
 namespace interlock {
 

@@ -77,7 +77,7 @@
 #include "study/lab/clumps/clump_scene.h"
 #include "study/lab/clumps/clump_template.h"
 #include "study/lab/metrics/heap_surface.h"
-#include "study/virtual_test/typed_virtual_test.h"
+#include "study/virtual_test/typed_interface.h"
 
 namespace interlock {
 

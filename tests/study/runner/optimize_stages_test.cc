@@ -13,14 +13,14 @@
 #include <thread>
 
 #include "reports/optimization_report.h"
-#include "study/runner/study_report.h"  // WriteReportTables of a store
+#include "app/study_report.h"  // WriteReportTables of a store
 #include "study/config/config_file.h"
 #include "study/config/study_parser.h"
-#include "tests/study/runner/runner_test_util.h"
+#include "tests/support/runner_test_util.h"
 #include "study/protocols/registry.h"
 #include "study/runner/study_runner.h"
 #include "study/runner/task_runner.h"
-#include "study/virtual_test/virtual_test.h"
+#include "study/virtual_test/interface.h"
 
 namespace interlock {
 namespace {

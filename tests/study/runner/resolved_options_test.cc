@@ -7,8 +7,8 @@
 
 #include "study/protocols/registry.h"
 #include "study/runner/study_design.h"
-#include "study/virtual_test/virtual_test.h"
-#include "tests/study/runner/runner_test_util.h"
+#include "study/virtual_test/interface.h"
+#include "tests/support/runner_test_util.h"
 
 namespace interlock {
 namespace {

@@ -8,10 +8,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "study/runner/study_report.h"  // WriteReportTables of a store
+#include "app/study_report.h"  // WriteReportTables of a store
 #include "study/config/config_file.h"
 #include "study/config/study_parser.h"
-#include "tests/study/runner/runner_test_util.h"
+#include "tests/support/runner_test_util.h"
 
 namespace interlock {
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "study/virtual_test/typed_virtual_test.h"
+#include "study/virtual_test/typed_interface.h"
 
 namespace interlock {
 namespace {

@@ -11,7 +11,7 @@
 #include "study/lab/gradation/binary_mixture.h"
 #include "engine/world.h"
 #include "study/protocols/registry.h"
-#include "study/virtual_test/virtual_test.h"
+#include "study/virtual_test/interface.h"
 
 namespace interlock {
 namespace {

@@ -9,7 +9,7 @@
 
 #include "study/protocols/cyclic_plate/cyclic_plate_options.h"
 #include "study/protocols/registry.h"
-#include "study/virtual_test/virtual_test.h"
+#include "study/virtual_test/interface.h"
 
 namespace interlock {
 namespace {

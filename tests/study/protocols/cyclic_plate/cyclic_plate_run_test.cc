@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "study/protocols/registry.h"
-#include "study/virtual_test/virtual_test.h"
+#include "study/virtual_test/interface.h"
 
 namespace interlock {
 namespace {

@@ -16,7 +16,7 @@
 #include "study/runner/study_design.h"
 #include "study/store/sha256.h"
 #include "study/protocols/cyclic_plate/cyclic_plate_options.h"
-#include "study/virtual_test/virtual_test.h"
+#include "study/virtual_test/interface.h"
 
 namespace interlock::cyclic {
 namespace {

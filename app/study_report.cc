@@ -1,4 +1,4 @@
-#include "study/runner/study_report.h"
+#include "app/study_report.h"
 
 #include <vector>
 

@@ -18,7 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "study/virtual_test/option_set.h"
-#include "study/virtual_test/virtual_test.h"
+#include "study/virtual_test/interface.h"
 
 namespace interlock {
 
