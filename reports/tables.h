@@ -21,7 +21,7 @@ struct ReportFiles {
 
 // Writes the tables into `directory` (created if missing). Throws StoreError on I/O failure.
 // `spec` is the study the store holds (its variables' names, kind, objective), read by the
-// caller (study/runner/study_report.h reads it from the store's config text); null when it is
+// caller (app/study_report.h reads it from the store's config text); null when it is
 // unknown: then the tables the store alone gives (evaluations, replicates, summary, HTML). What
 // each evaluation ran with comes from its record (its resolved options), not from `spec`.
 ReportFiles WriteReportTables(const ResultStore& store, const StudySpec* spec,
