@@ -151,6 +151,75 @@ std::vector<std::string> CompressionTest::Metrics() const {
   return names;
 }
 
+namespace {
+
+WorldOptions PatchWorldOptions(const CompressionOptions& o) {
+  WorldOptions wo;
+  wo.gravity = o.gravity ? Vec3{0.0, 0.0, -9.81} : Vec3{0.0, 0.0, 0.0};
+  wo.local_damping = o.local_damping;
+  wo.mass_scale = o.mass_scale;
+  wo.time_step_safety = o.time_step_safety;
+  wo.threads = o.threads;
+  return wo;
+}
+
+// The patch's spheres and bonds in a fresh world, both x edges clamped (kinematic), and each
+// body's start position and whether it is a free junction, indexed by body id.
+struct PatchBodies {
+  std::vector<BodyId> ids;
+  std::vector<double> z0_by_id, x0_by_id;
+  std::vector<bool> free_junction;
+};
+
+PatchBodies AddPatch(World& world, const geogrid::GeogridGeometry& g, const GeogridSpecimen& s) {
+  const MaterialId material = world.AddMaterial(s.material);
+  const BondTypeId bond_type = world.AddBondType(s.bond);
+  std::vector<bool> clamped(g.size(), false);
+  for (std::uint32_t j : g.minus_x_edge) clamped[j] = true;
+  for (std::uint32_t j : g.plus_x_edge) clamped[j] = true;
+  PatchBodies p;
+  p.z0_by_id.resize(g.size());
+  p.x0_by_id.resize(g.size());
+  p.free_junction.assign(g.size(), false);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    SphereSpec spec;
+    spec.position = g.position[i];
+    spec.radius = g.radius[i];
+    spec.material = material;
+    spec.kinematic = clamped[i];
+    p.ids.push_back(world.AddSphere(spec));
+    // A fresh world numbers its bodies 0, 1, ...; junctions come first (geogrid_geometry.h).
+    p.z0_by_id.at(p.ids.back()) = g.position[i].z;
+    p.x0_by_id.at(p.ids.back()) = g.position[i].x;
+    p.free_junction.at(p.ids.back()) = i < g.junction_count && !clamped[i];
+  }
+  for (const auto& [a, b] : g.bonds) world.AddBond(p.ids[a], p.ids[b], bond_type);
+  return p;
+}
+
+void ReportPatch(const CompressionOptions& o, const OutOfPlane& m, double length,
+                 double shortening, double peak_force, double final_force, const World& world,
+                 std::map<std::string, double>& r) {
+  const double coherence = m.coherence;
+  r["max_out_of_plane"] = m.all;
+  r["junction_out_of_plane"] = m.junction;
+  r["arch_coherence"] = coherence;
+  r["arch_ratio"] = m.all / length;
+  r["buckled"] = m.all > *o.buckle_threshold ? 1.0 : 0.0;
+  r["arched"] = m.junction > *o.buckle_threshold && coherence > kArchedCoherence ? 1.0 : 0.0;
+  r["in_plane_shortening"] = shortening;
+  r["strain"] = o.strain;
+  r["peak_force"] = peak_force;
+  r["final_force"] = final_force;
+  r["broken_bonds"] = static_cast<double>(world.BrokenBondCount());
+  r["sphere_count"] = static_cast<double>(world.bodies().size());
+  r["steps"] = static_cast<double>(world.step_count());
+  r["radius_multiplier"] = o.specimen.bond.radius_multiplier;
+  r["time_step"] = world.time_step();
+}
+
+}  // namespace
+
 TestOutcome CompressionTest::RunWith(const CompressionOptions& o, std::uint64_t seed) const {
   TestOutcome out;
   const GeogridSpecimen& s = o.specimen;
@@ -167,35 +236,14 @@ TestOutcome CompressionTest::RunWith(const CompressionOptions& o, std::uint64_t 
   std::mt19937_64 rng(seed);
   for (Vec3& x : g.position) x.z += *o.perturbation * Symmetric(rng);
 
-  WorldOptions wo;
-  wo.gravity = o.gravity ? Vec3{0.0, 0.0, -9.81} : Vec3{0.0, 0.0, 0.0};
-  wo.local_damping = o.local_damping;
-  wo.mass_scale = o.mass_scale;
-  wo.time_step_safety = o.time_step_safety;
-  wo.threads = o.threads;
   const Vec3 margin{s.product.rib_length, s.product.rib_length, length};
-  World world(wo, Domain{g.box_lower - margin, g.box_upper + margin, {false, false, false}});
-  const MaterialId material = world.AddMaterial(s.material);
-  const BondTypeId bond_type = world.AddBondType(s.bond);
-  std::vector<bool> clamped(g.size(), false);
-  for (std::uint32_t j : g.minus_x_edge) clamped[j] = true;
-  for (std::uint32_t j : g.plus_x_edge) clamped[j] = true;
-  std::vector<BodyId> ids;
-  std::vector<double> z0_by_id(g.size()), x0_by_id(g.size());
-  std::vector<bool> free_junction(g.size(), false);
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    SphereSpec spec;
-    spec.position = g.position[i];
-    spec.radius = g.radius[i];
-    spec.material = material;
-    spec.kinematic = clamped[i];
-    ids.push_back(world.AddSphere(spec));
-    // A fresh world numbers its bodies 0, 1, ...; junctions come first (geogrid_geometry.h).
-    z0_by_id.at(ids.back()) = g.position[i].z;
-    x0_by_id.at(ids.back()) = g.position[i].x;
-    free_junction.at(ids.back()) = i < g.junction_count && !clamped[i];
-  }
-  for (const auto& [a, b] : g.bonds) world.AddBond(ids[a], ids[b], bond_type);
+  World world(PatchWorldOptions(o),
+              Domain{g.box_lower - margin, g.box_upper + margin, {false, false, false}});
+  const PatchBodies patch = AddPatch(world, g, s);
+  const std::vector<BodyId>& ids = patch.ids;
+  const std::vector<double>& z0_by_id = patch.z0_by_id;
+  const std::vector<double>& x0_by_id = patch.x0_by_id;
+  const std::vector<bool>& free_junction = patch.free_junction;
   try {
     world.Prepare();
   } catch (const InputError& e) {
@@ -260,23 +308,7 @@ TestOutcome CompressionTest::RunWith(const CompressionOptions& o, std::uint64_t 
   }
 
   const OutOfPlane m = MeasureOutOfPlane(world.bodies(), z0_by_id, x0_by_id, free_junction, length);
-  const double coherence = m.coherence;
-  auto& r = out.metrics;
-  r["max_out_of_plane"] = m.all;
-  r["junction_out_of_plane"] = m.junction;
-  r["arch_coherence"] = coherence;
-  r["arch_ratio"] = m.all / length;
-  r["buckled"] = m.all > *o.buckle_threshold ? 1.0 : 0.0;
-  r["arched"] = m.junction > *o.buckle_threshold && coherence > kArchedCoherence ? 1.0 : 0.0;
-  r["in_plane_shortening"] = shortening;
-  r["strain"] = o.strain;
-  r["peak_force"] = peak_force;
-  r["final_force"] = final_force;
-  r["broken_bonds"] = static_cast<double>(world.BrokenBondCount());
-  r["sphere_count"] = static_cast<double>(g.size());
-  r["steps"] = static_cast<double>(world.step_count());
-  r["radius_multiplier"] = s.bond.radius_multiplier;
-  r["time_step"] = dt;
+  ReportPatch(o, m, length, shortening, peak_force, final_force, world, out.metrics);
   out.series.push_back(std::move(bulge));
   out.series.push_back(std::move(force));
   return out;

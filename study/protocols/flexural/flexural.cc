@@ -212,6 +212,61 @@ int StageCount(const FlexuralOptions& o, const Strip& strip) {
 constexpr double kTypicalStepsPerStage = 2.7e5;
 constexpr double kSecondsPerSphereStep = 1.6e-7;
 
+// The overhang where the tip angle crosses `line` (ASTM D1388's reading), interpolated between
+// the stages around the crossing; the first or last stage's when the line is not crossed.
+double OverhangAtLine(const std::vector<EdgeStage>& stages, double line) {
+  if (stages.front().tip_angle >= line) return stages.front().overhang;
+  if (stages.back().tip_angle < line) return stages.back().overhang;
+  for (std::size_t i = 0; i + 1 < stages.size(); ++i) {
+    const EdgeStage &u = stages[i], &v = stages[i + 1];
+    if (u.tip_angle < line && v.tip_angle >= line) {
+      return u.overhang +
+             (line - u.tip_angle) / (v.tip_angle - u.tip_angle) * (v.overhang - u.overhang);
+    }
+  }
+  return stages.back().overhang;
+}
+
+void AddBeamTheoryReferences(const GeogridSpecimen& s, std::map<std::string, double>& m) {
+  const double a = s.product.rib_length;
+  // Beam theory for the model: a rib's n + 1 bonds in series over one rib length bend like a
+  // beam of EI = k̄n·Ī·a/(n+1) and twist like GJ = k̄s·J̄·a/(n+1) (P&C 2004 eqs. 6-9).
+  const BondSection bond =
+      BondSection::OfRadius(s.bond.radius_multiplier * s.product.sphere_radius);
+  const double per_bond = a / (s.product.spheres_per_rib + 1.0);
+  m["model_lattice_flexural_rigidity"] =
+      LatticeFlexuralRigidity(a, s.bond.normal_stiffness * bond.inertia * per_bond,
+                              s.bond.shear_stiffness * bond.polar * per_bond);
+  if (s.product.rib_width > 0.0 && s.product.rib_thickness > 0.0) {
+    // The physical rib (thesis Table 4.5, Figure 4.18a): E·I_x out of plane, G·J in torsion.
+    const auto moments =
+        geogrid::RectangularRibSecondMoments(s.product.rib_width, s.product.rib_thickness);
+    const double ei = s.product.youngs_modulus * moments.out_of_plane;
+    const double gj = s.micro.shear_modulus *
+                      RectangularTorsionConstant(s.product.rib_width, s.product.rib_thickness);
+    m["reference_rib_bending_stiffness"] = ei;
+    m["reference_flexural_rigidity"] = LatticeFlexuralRigidity(a, ei, gj);
+  }
+}
+
+// Validity (flexural.h): no bond broke, and no sphere moved more than twice its overhang.
+void CheckStripValidity(const std::vector<EdgeStage>& stages, std::size_t broken,
+                        TestOutcome& out) {
+  RunValidity validity;
+  validity.Require(broken == 0, fmt::format("{} bonds broke under the strip's weight: the "
+                                            "reading is not a bending one (raise "
+                                            "bond_tensile_strength to keep them)",
+                                            broken));
+  for (const EdgeStage& st : stages) {
+    validity.Require(st.max_displacement <= 2.0 * st.overhang,
+                     fmt::format("a sphere moved {:.3g} m in the stage with the edge at x = "
+                                 "{:.3g} m, more than twice its overhang {:.3g} m: the strip "
+                                 "blew up",
+                                 st.max_displacement, st.edge_x, st.overhang));
+  }
+  validity.ApplyTo(out);
+}
+
 }  // namespace
 
 const OptionSet<FlexuralOptions>& FlexuralOptionSet() {
@@ -355,21 +410,9 @@ TestOutcome FlexuralTest::RunWith(const FlexuralOptions& o, std::uint64_t) const
   const double w = strip.mass_per_area;
 
   // The standard's reading: the overhang where the tip angle crosses 41.5°.
-  double overhang = stages.back().overhang;
   const bool exceeds = stages.front().tip_angle >= line;
   const bool short_of_line = stages.back().tip_angle < line;
-  if (exceeds) {
-    overhang = stages.front().overhang;
-  } else if (!short_of_line) {
-    for (std::size_t i = 0; i + 1 < stages.size(); ++i) {
-      const EdgeStage &u = stages[i], &v = stages[i + 1];
-      if (u.tip_angle < line && v.tip_angle >= line) {
-        overhang = u.overhang +
-                   (line - u.tip_angle) / (v.tip_angle - u.tip_angle) * (v.overhang - u.overhang);
-        break;
-      }
-    }
-  }
+  const double overhang = OverhangAtLine(stages, line);
   const double c = 0.5 * overhang;
 
   // Peirce's formula at the stage nearest the line (among those where it applies, 0 < θ < 80°).
@@ -423,24 +466,7 @@ TestOutcome FlexuralTest::RunWith(const FlexuralOptions& o, std::uint64_t) const
   m["min_overhang"] = stages.front().overhang;
   m["max_overhang"] = stages.back().overhang;
 
-  // Beam theory for the model: a rib's n + 1 bonds in series over one rib length bend like a
-  // beam of EI = k̄n·Ī·a/(n+1) and twist like GJ = k̄s·J̄·a/(n+1) (P&C 2004 eqs. 6-9).
-  const BondSection bond =
-      BondSection::OfRadius(s.bond.radius_multiplier * s.product.sphere_radius);
-  const double per_bond = a / (s.product.spheres_per_rib + 1.0);
-  m["model_lattice_flexural_rigidity"] =
-      LatticeFlexuralRigidity(a, s.bond.normal_stiffness * bond.inertia * per_bond,
-                              s.bond.shear_stiffness * bond.polar * per_bond);
-  if (s.product.rib_width > 0.0 && s.product.rib_thickness > 0.0) {
-    // The physical rib (thesis Table 4.5, Figure 4.18a): E·I_x out of plane, G·J in torsion.
-    const auto moments =
-        geogrid::RectangularRibSecondMoments(s.product.rib_width, s.product.rib_thickness);
-    const double ei = s.product.youngs_modulus * moments.out_of_plane;
-    const double gj = s.micro.shear_modulus *
-                      RectangularTorsionConstant(s.product.rib_width, s.product.rib_thickness);
-    m["reference_rib_bending_stiffness"] = ei;
-    m["reference_flexural_rigidity"] = LatticeFlexuralRigidity(a, ei, gj);
-  }
+  AddBeamTheoryReferences(s, m);
   m["radius_multiplier"] = s.bond.radius_multiplier;
   m["bond_normal_stiffness"] = s.bond.normal_stiffness;
   m["broken_bonds"] = static_cast<double>(broken);
@@ -451,20 +477,7 @@ TestOutcome FlexuralTest::RunWith(const FlexuralOptions& o, std::uint64_t) const
                    fmt::format("a stage reached max_steps_per_stage ({}) before settling",
                                o.max_steps_per_stage);
   }
-  // Validity (flexural_test.h).
-  RunValidity validity;
-  validity.Require(broken == 0, fmt::format("{} bonds broke under the strip's weight: the "
-                                            "reading is not a bending one (raise "
-                                            "bond_tensile_strength to keep them)",
-                                            broken));
-  for (const EdgeStage& st : stages) {
-    validity.Require(st.max_displacement <= 2.0 * st.overhang,
-                     fmt::format("a sphere moved {:.3g} m in the stage with the edge at x = "
-                                 "{:.3g} m, more than twice its overhang {:.3g} m: the strip "
-                                 "blew up",
-                                 st.max_displacement, st.edge_x, st.overhang));
-  }
-  validity.ApplyTo(out);
+  CheckStripValidity(stages, broken, out);
   out.series.push_back(std::move(angles));
   out.series.push_back(std::move(lengths));
   return out;
