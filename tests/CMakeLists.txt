@@ -18,3 +18,11 @@ add_test(NAME layout_rules
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-layout ${PROJECT_SOURCE_DIR})
 add_test(NAME layout_rules_self_test
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-layout --self-test)
+# Every virtual-test option's default lives in its declaration alone (scripts/check-defaults
+# reads the shipped test schemas and refuses a by-name fallback elsewhere), and the check's own
+# test, which plants two fallbacks in a scratch tree.
+add_test(NAME defaults_declared_once
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-defaults
+                 --root ${PROJECT_SOURCE_DIR})
+add_test(NAME defaults_declared_once_self_test
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-defaults --self-test)

@@ -79,34 +79,38 @@ constexpr MaterialId kSteelMaterial = 2;  // surcharge and loading plate
 // ν ≈ 0.25) at 500 N, the order of the contact forces under the 40 kN plate: 1.3e7–2e7 N/m
 // (Johnson 1985, eq. 4.23). A softer 5e6 N/m let single particles under the rigid plate
 // overlap it by more than half their radius.
+// Every field is set from the cyclic_plate declaration (SpecimenSpecOf, cyclic_plate_options.cc),
+// which alone holds the defaults: `interlock describe cyclic_plate` prints them.
 struct AggregateContact {
-  double density = 2650.0;          // [kg/m³] (limestone)
-  double normal_stiffness = 2.0e7;  // kn [N/m]
-  double shear_stiffness = 1.0e7;   // ks [N/m]
-  double friction = 0.7;            // μ [-] (the thesis's aggregate friction, §3.3)
-  double normal_damping = 0.3;      // fraction of critical damping [-]
+  double density{};  // [kg/m³] (limestone)
+  double normal_stiffness{};  // kn [N/m]
+  double shear_stiffness{};  // ks [N/m]
+  double friction{};  // μ [-] (the thesis's aggregate friction, §3.3)
+  double normal_damping{};  // fraction of critical damping [-]
   // Rolling resistance μr of every contact the stone makes with stone, geogrid or steel (and of
   // geogrid–plate contacts, which share the stone's law; engine/rolling_resistance.h, PFC's
   // rrlinear; the subgrade wall has none), a stand-in for
   // the angularity spheres lack (Ai et al. 2011). 0 (default): spheres roll freely, as in the
   // thesis's linear model. Like `friction`, it is switched on with the aggregate's friction
   // before the final settling: the lifts are poured and compacted without it.
-  double rolling_friction = 0.0;    // μr [-]
+  double rolling_friction{};  // μr [-]
   // How every contact the stone makes (with stone, geogrid, steel and the subgrade) carries its
   // shear spring into the turned contact plane, from the first lift on (docs/shear-rotation.md):
   // kProject (default) the engine's original projection, kRotate keeping |Fs| with the twist.
-  ShearRotation shear_rotation = ShearRotation::kProject;
+  ShearRotation shear_rotation{};
 };
 
+// Set from the cyclic_plate declaration as AggregateContact is (SpecimenSpecOf), apart from
+// compaction_stop_porosity, which the twin's porosity match sets.
 struct SpecimenSpec {
   gradation::BinaryMixtureSpec mixture;  // its rib_length is the geogrid product's
   // A general gradation instead of the binary mixture (sampled by gradation::SampleParticles
   // for the layer's solid volume at target_porosity, the particles dealt evenly to the lifts).
   std::optional<gradation::SieveTable> sieve;
-  std::int64_t max_particles = 200'000;  // a sieve sample needing more is refused
-  double layer_thickness = 0.250;        // [m] (thesis: 250 mm)
-  double target_porosity = 0.40;         // of the whole layer, sets the particle counts [-]
-  double porosity_tolerance = 0.01;      // the prepared layer is at most target + this [-]
+  std::int64_t max_particles{};  // a sieve sample needing more is refused
+  double layer_thickness{};  // [m] (thesis: 250 mm)
+  double target_porosity{};  // of the whole layer, sets the particle counts [-]
+  double porosity_tolerance{};  // the prepared layer is at most target + this [-]
   // After the last lift the surcharge compacts the layer (study/protocols/cyclic_plate/compaction_monitor.h):
   //  - compact_to_refusal (default): always, until the porosity fell by less than
   //    refusal_porosity_change over refusal_window (the same compactive effort for a stabilized
@@ -115,13 +119,12 @@ struct SpecimenSpec {
   //    behaviour before refusal existed), or above compaction_porosity when that is set.
   // A layer still above target + tolerance (or compaction_porosity) at the end is a
   // PreparationError.
-  bool compact_to_refusal = true;
-  double refusal_porosity_change = 5e-4;  // [-]
-  double refusal_window = 0.05;           // simulated, surcharge resting [s]
+  bool compact_to_refusal{};
+  double refusal_porosity_change{};  // [-]
+  double refusal_window{};  // simulated, surcharge resting [s]
   // Compaction ends at this porosity (0: none; refusal, or target + tolerance) [-]. Lower than
   // both cases' poured porosity, it brings a stabilized specimen and its twin to one density.
-  double compaction_porosity = 0.0;
-  // Compaction to refusal also ends at this porosity if it gets there first (0: none) [-]; not
+  double compaction_porosity{};  // Compaction to refusal also ends at this porosity if it gets there first (0: none) [-]; not
   // a requirement, and the final settling still moves the layer from it (the twin's rule is
   // settled_porosity_target, below, which proposes these stops itself).
   double compaction_stop_porosity = 0.0;
@@ -133,28 +136,28 @@ struct SpecimenSpec {
   // specimen gets the stabilized one's settled porosity (twin_compaction "same_porosity").
   // Replaces compaction_stop_porosity when set; needs compact_to_refusal and no
   // compaction_porosity.
-  double settled_porosity_target = 0.0;
-  double settled_porosity_tolerance = 5e-4;  // [-]
-  int settled_porosity_tries = 4;
-  int periods_x = 6;                     // box: periods_x × a along x ...
-  int periods_y = 3;                     // ... and periods_y × a√3 along y
-  int lifts = 4;
-  int geogrid_lift = 2;  // the geogrid lies on this lift; also where the first surcharge acts
-  bool stabilized = true;
+  double settled_porosity_target{};
+  double settled_porosity_tolerance{};  // [-]
+  int settled_porosity_tries{};
+  int periods_x{};  // box: periods_x × a along x ...
+  int periods_y{};  // ... and periods_y × a√3 along y
+  int lifts{};
+  int geogrid_lift{};  // the geogrid lies on this lift; also where the first surcharge acts
+  bool stabilized{};
   GeogridSpecimen geogrid;            // product, bond and contact properties
-  double geogrid_inertia_scale = 0.0;  // 0: (dt_aggregate / dt_geogrid)², at least 1
+  double geogrid_inertia_scale{};  // 0: (dt_aggregate / dt_geogrid)², at least 1
   AggregateContact aggregate;
-  double subgrade_stiffness = 4.9e6;  // kn = ks of the subgrade wall [N/m]
-  double subgrade_friction = 0.5;
-  double preparation_friction = 0.1;  // aggregate friction while lifts are poured/compacted
-  double preparation_damping = 0.3;   // PFC local damping during preparation [-]
-  double pour_solid_fraction = 0.30;  // of the loose cloud a lift starts as [-]
-  double surcharge_pressure = 10.0e3;  // surcharge weight / box area [Pa]
-  double settle_speed = 0.005;  // "at rest": rms particle speed below this [m/s]
-  double max_settle_time = 1.5;        // per pour or settle stage, simulated [s]
-  double max_compaction_time = 3.0;    // final surcharge stage, simulated [s]
-  double time_step_safety = 0.3;       // fraction of the critical step [-]
-  int threads = 1;
+  double subgrade_stiffness{};  // kn = ks of the subgrade wall [N/m]
+  double subgrade_friction{};
+  double preparation_friction{};  // aggregate friction while lifts are poured/compacted
+  double preparation_damping{};  // PFC local damping during preparation [-]
+  double pour_solid_fraction{};  // of the loose cloud a lift starts as [-]
+  double surcharge_pressure{};  // surcharge weight / box area [Pa]
+  double settle_speed{};  // "at rest": rms particle speed below this [m/s]
+  double max_settle_time{};  // per pour or settle stage, simulated [s]
+  double max_compaction_time{};  // final surcharge stage, simulated [s]
+  double time_step_safety{};  // fraction of the critical step [-]
+  int threads{};
 
   double Dmax() const;  // the largest particle diameter [m]
   double BoxX() const;  // periods_x · rib length [m]

@@ -34,6 +34,13 @@ World EmptyWorld() {
 // The file stem the cache gives a key (layer_specimen.cc): its SHA-256's first 24 hex digits.
 std::string Stem(const std::string& key) { return Sha256Hex(key).substr(0, 24); }
 
+// The specimen of the declaration's defaults (SpecimenSpec itself holds none).
+SpecimenSpec DefaultSpec() {
+  CyclicPlateOptions o = CyclicPlateOptionSet().Defaults();
+  ResolveCyclicPlateOptions(o);
+  return SpecimenSpecOf(o);
+}
+
 TEST(SpecimenKeys, TheTx190lStudysFirstDesignKeepsTheStemsItsCacheHolds) {
   // configs/optimize-tx190l.json's first initial design point, read as its runs read it. The
   // build before the keys left layer_specimen.cc (6b3bd06) wrote these two lower-lift stems for
@@ -55,7 +62,7 @@ TEST(SpecimenKeys, TheTx190lStudysFirstDesignKeepsTheStemsItsCacheHolds) {
 }
 
 TEST(SpecimenKeys, ATwinSharesTheLowerLiftsButNotTheSpecimen) {
-  SpecimenSpec grid;
+  SpecimenSpec grid = DefaultSpec();
   grid.geogrid.bond.normal_stiffness = 1e6;
   SpecimenSpec twin = grid;
   twin.stabilized = false;
@@ -71,7 +78,7 @@ TEST(SpecimenKeys, ATwinSharesTheLowerLiftsButNotTheSpecimen) {
 }
 
 TEST(SpecimenKeys, EveryParameterAndTheSeedChangeTheKey) {
-  const SpecimenSpec base;
+  const SpecimenSpec base = DefaultSpec();
   const std::string key = PreparedSpecimenKey(base, 1);
   EXPECT_NE(PreparedSpecimenKey(base, 2), key);
   auto changed = [&](auto&& edit) {
