@@ -17,6 +17,7 @@ target_link_libraries(interlock_study_report PUBLIC interlock_config interlock_s
 add_executable(interlock
   main.cc
   bench_command.cc
+  cache_command.cc
   demo_command.cc
   describe_command.cc
   morphology_command.cc

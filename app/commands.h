@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <string>
+
 namespace interlock {
 class MpiSession;
 }
@@ -20,6 +22,21 @@ constexpr int kExitBadInput = 2;
 struct ExitCode {
   int status;
 };
+
+// --cache DIR / --no-cache of the commands that run studies (app/cache_command.cc).
+struct CacheArgs {
+  std::string dir;   // --cache DIR
+  bool off = false;  // --no-cache
+};
+void AddCacheFlags(CLI::App* command, CacheArgs& args);
+// The cache directory a run uses: --cache, else $INTERLOCK_CACHE_DIR; "" (no cache) when
+// neither is given or --no-cache is.
+std::string CacheDirectory(const CacheArgs& args);
+// $XDG_CACHE_HOME/interlock/evaluations, else ~/.cache/interlock/evaluations: where the docs
+// suggest INTERLOCK_CACHE_DIR point; never used unasked.
+std::string DefaultCacheDirectory();
+// cache clear [--cache DIR]
+void AddCacheCommand(CLI::App& app);
 
 void AddBenchCommand(CLI::App& app);
 // describe: the virtual tests, their options and metrics, their parameters' JSON Schema.

@@ -23,6 +23,7 @@
 #include "study/config/study_parser.h"
 #include "study/runner/study_runner.h"
 #include "study/store/config_identity.h"
+#include "study/store/evaluation_cache.h"
 #include "study/lab/metrics/solid_fraction.h"
 #include "engine/scenes/pour_periodic.h"
 #include "engine/scenes/settle_demo.h"
@@ -36,6 +37,7 @@ struct DemoArgs {
   bool resume = false;  // continue the demo study stored in --out
   bool force = false;   // replace whatever --out holds
   bool quiet = false;
+  CacheArgs cache;  // --cache, --no-cache
   int layers = 6;
   double seconds = 0.3;
   double time_step = 2.5e-6;  // a quarter of the benchmark's, so the energy balance closes
@@ -85,6 +87,7 @@ void RunDefaultStudy(const DemoArgs& a) {
   options.mode = DemoOpenMode(a, options.out_dir, text);
   options.quiet = a.quiet;
   options.jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
+  options.cache_dir = CacheDirectory(a.cache);
   if (!a.quiet) {
     fmt::print("Default study '{}' ({}):\n{}\n\n", spec.name, generated::kDefaultStudyFile,
                spec.description);
@@ -95,6 +98,9 @@ void RunDefaultStudy(const DemoArgs& a) {
     row.outcome = RunStudy(spec, text, options);
   } catch (const StoreError& e) {
     throw ExitCode{ReportStoreError(e, "interlock demo --resume --out " + options.out_dir)};
+  } catch (const EvaluationCacheError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    throw ExitCode{kExitRunFailed};
   }
   const std::unique_ptr<ResultStore> store = ResultStore::OpenReadOnly(row.outcome.store_path);
   const ReportFiles report = WriteReportTables(*store, options.out_dir + "/report");
@@ -210,6 +216,7 @@ void AddDemoCommand(CLI::App& app) {
                  "only an earlier store of the demo itself is replaced; another study's store "
                  "is refused)");
   demo->add_flag("--quiet", args->quiet, "No progress line");
+  AddCacheFlags(demo, args->cache);
   demo->add_option("--jobs", args->jobs, "Test runs at a time (0: one per core)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
                                         interlock::kGitRevision + ")");
   app.require_subcommand(1);
   interlock::cli::AddBenchCommand(app);
+  interlock::cli::AddCacheCommand(app);
   interlock::cli::AddDemoCommand(app);
   interlock::cli::AddDescribeCommand(app);
   interlock::cli::AddMorphologyCommand(app);

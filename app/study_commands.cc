@@ -18,6 +18,7 @@
 #include "app/study_report.h"
 #include "study/runner/study_runner.h"
 #include "study/runner/task_runner.h"
+#include "study/store/evaluation_cache.h"
 
 namespace interlock::cli {
 namespace {
@@ -30,6 +31,7 @@ struct RunArgs {
   bool quiet = false;
   int jobs = 1;
   MpiOptions mpi;  // --worker-timeout, --task-deadline
+  CacheArgs cache;  // --cache, --no-cache
 };
 
 // Adds to `issues` the test's issues (CheckTestParameters) of a study whose parse found some
@@ -98,6 +100,7 @@ StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs
   options.mode = a.resume ? OpenMode::kResume : (a.force ? OpenMode::kForce : OpenMode::kCreate);
   options.quiet = a.quiet;
   options.jobs = a.jobs;
+  options.cache_dir = CacheDirectory(a.cache);
   std::unique_ptr<TaskRunner> mpi_runner = mpi ? mpi->MakeTaskRunner(a.mpi) : nullptr;
   options.task_runner = mpi_runner.get();
   StudyOutcome& outcome = row.outcome;
@@ -115,6 +118,11 @@ StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs
     fmt::print(stderr, "error: {}: {}\n", spec.name, e.what());
     if (mpi) mpi->AbortJob(kExitRunFailed);
     throw ExitCode{kExitRunFailed};
+  } catch (const EvaluationCacheError& e) {
+    // A damaged cache entry: the study stops (evaluation_cache.h); what it stored so far stays.
+    fmt::print(stderr, "error: {}: {}\n", spec.name, e.what());
+    if (mpi) mpi->AbortJob(kExitRunFailed);
+    throw ExitCode{kExitRunFailed};
   }
   const std::unique_ptr<ResultStore> store = ResultStore::OpenReadOnly(outcome.store_path);
   const ReportFiles report = WriteReportTables(*store, &spec, options.out_dir + "/report");
@@ -125,6 +133,10 @@ StudyRow RunOne(const std::string& config, const std::string& out, const RunArgs
       fmt::print("resumed: {} replicate(s) of evaluations the earlier session left incomplete "
                  "came from the store\n",
                  outcome.replicates_reused);
+    }
+    if (outcome.replicates_from_cache > 0) {
+      fmt::print("from cache: {} replicate(s) taken from the evaluation cache {}\n",
+                 outcome.replicates_from_cache, options.cache_dir);
     }
     if (!outcome.termination.empty()) fmt::print("search: {}\n", outcome.termination);
     if (outcome.best_index >= 0) {
@@ -331,6 +343,7 @@ void AddStudyCommands(CLI::App& app, MpiSession* mpi) {
                   "the same way, heartbeats or not; 0: no deadline")
       ->check(seconds)
       ->capture_default_str();
+  AddCacheFlags(run, run_args->cache);
   run->callback([run_args, mpi] { Run(*run_args, mpi); });
 
   auto check_path = std::make_shared<std::string>();

@@ -1,6 +1,7 @@
 #include "study/runner/evaluator.h"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <chrono>
@@ -8,6 +9,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <optional>
 #include <utility>
 
 #include "study/protocols/registry.h"
@@ -48,6 +50,14 @@ std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector
   std::map<std::string, std::size_t> pending_by_key;         // a point repeated within the batch
   std::vector<std::pair<std::size_t, std::size_t>> repeats;  // (slot, pending index)
   std::vector<std::pair<std::size_t, std::size_t>> slot_of_task;  // (pending index, replicate)
+  // Evaluation cache: the key text of each pending replicate ("" when not cached), and the
+  // replicates answered from the cache, delivered like a finished run before the others start.
+  std::vector<std::vector<std::string>> cache_key;
+  struct CacheHit {
+    std::size_t k, r;
+    TestOutcome outcome;
+  };
+  std::vector<CacheHit> cache_hits;
   for (std::size_t p = 0; p < points.size(); ++p) {
     EvaluationRecord record = Prepare(points[p], phases[p]);
     const std::string key = record.Key();
@@ -81,12 +91,13 @@ std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector
         ++computed_;
         const EvaluationRecord& stored = store_.Append(std::move(record));
         indices[p] = stored.index;
-        progress_.Update(offset_ + finished(), BestText());
+        progress_.Update(offset_ + finished(), ProgressText());
         continue;
       }
     }
     std::size_t running = 0;
     double reused_wall = 0.0;
+    std::vector<std::string> keys(record.replicates.size());
     for (std::size_t r = 0; r < record.replicates.size(); ++r) {
       // A replicate that finished in an earlier session of a study stopped before this
       // evaluation was complete is taken from the store, not run again.
@@ -96,11 +107,31 @@ std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector
         ++replicates_reused_;
         continue;
       }
+      keys[r] = CacheKeyText(record.resolved_parameters, record.replicates[r].seed);
+      if (!keys[r].empty()) {
+        // Another study (or an earlier one) ran exactly this: take its outcome. A damaged
+        // entry throws EvaluationCacheError and stops the study (evaluation_cache.h).
+        if (std::optional<CachedOutcome> hit = cache_->Find(keys[r])) {
+          TestOutcome outcome;
+          outcome.status = EvaluationStatus::kOk;
+          outcome.metrics = std::move(hit->metrics);
+          outcome.series = std::move(hit->series);
+          // Nothing ran here: no test time; what the run took is in the message.
+          outcome.wall_seconds = 0.0;
+          outcome.message = fmt::format("from the evaluation cache (computed in {:.3g} s){}",
+                                        hit->wall_seconds,
+                                        hit->message.empty() ? "" : "; " + hit->message);
+          cache_hits.push_back({pending.size(), r, std::move(outcome)});
+          ++running;
+          continue;
+        }
+      }
       tasks.push_back({spec_.test.name, parameters, record.replicates[r].seed});
       slot_of_task.emplace_back(pending.size(), r);
       ++running;
     }
     pending_by_key[key] = pending.size();
+    cache_key.push_back(std::move(keys));
     pending.push_back(std::move(record));
     pending_key.push_back(key);
     pending_slot.push_back(p);
@@ -127,11 +158,11 @@ std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector
     pending_index[k] = stored.index;
     indices[pending_slot[k]] = stored.index;
     Consider(store_.evaluations().at(static_cast<std::size_t>(stored.index)));
-    progress_.Update(offset_ + finished(), BestText());
+    progress_.Update(offset_ + finished(), ProgressText());
   };
-  auto on_done = [&](std::size_t task, const TestOutcome& outcome) {
-    const auto [k, r] = slot_of_task.at(task);
+  auto deliver = [&](std::size_t k, std::size_t r, const TestOutcome& outcome, bool cached) {
     ReplicateResult& rep = pending[k].replicates[r];
+    if (cached) ++replicates_from_cache_;
     rep.wall_seconds = outcome.wall_seconds;
     rep.status = outcome.status;
     rep.message = outcome.message;
@@ -147,7 +178,18 @@ std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector
     if (awaiting[k] > 0 || k != stored_count) store_.AppendReplicate({pending_key[k], r, rep});
     while (stored_count < pending.size() && awaiting[stored_count] == 0)
       store_record(stored_count++);
+    // After the store has it (a cache that cannot be written stops the study, and then the run
+    // is not lost). The outcome as the test gave it: the metric check above is the study's.
+    if (!cached && outcome.status == EvaluationStatus::kOk && !cache_key[k][r].empty()) {
+      cache_->Store(cache_key[k][r],
+                    {outcome.metrics, outcome.series, outcome.message, outcome.wall_seconds});
+    }
   };
+  auto on_done = [&](std::size_t task, const TestOutcome& outcome) {
+    const auto [k, r] = slot_of_task.at(task);
+    deliver(k, r, outcome, false);
+  };
+  for (const CacheHit& hit : cache_hits) deliver(hit.k, hit.r, hit.outcome, true);
   // Records whose replicates all came from the store.
   while (stored_count < pending.size() && awaiting[stored_count] == 0) store_record(stored_count++);
   OrderLongestFirst(tasks, slot_of_task);
@@ -158,8 +200,31 @@ std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector
   // Under MPI the runs happen elsewhere: count their batch's wall time as test time.
   if (runner_.workers() > 1) test_seconds_ += batch_seconds;
   for (const auto& [slot, k] : repeats) indices[slot] = pending_index[k];
-  if (pending.empty()) progress_.Update(offset_ + finished(), BestText());
+  if (pending.empty()) progress_.Update(offset_ + finished(), ProgressText());
   return indices;
+}
+
+std::string Evaluator::CacheKeyText(const std::string& resolved_parameters,
+                                    std::uint64_t seed) const {
+  if (!cache_ || resolved_parameters.empty()) return "";
+  EvaluationKey key{spec_.test.name, resolved_parameters, seed, 0};
+  // The engine's rule (WorldOptions::threads): a positive "threads" option is the count, 0 or
+  // none is omp_get_max_threads() of the process that runs it — the same as this one's, for a
+  // local run and for mpirun ranks started with the same environment.
+  const nlohmann::json options = nlohmann::json::parse(resolved_parameters, nullptr, false);
+  if (options.is_object() && options.contains("threads") &&
+      options["threads"].is_number_integer()) {
+    key.threads = options["threads"].get<int>();
+  }
+  if (key.threads <= 0) key.threads = omp_get_max_threads();
+  return CanonicalKeyText(key);
+}
+
+std::string Evaluator::ProgressText() const {
+  if (replicates_from_cache_ == 0) return BestText();
+  const std::string best = BestText();
+  return fmt::format("{}{} replicate(s) from cache", best.empty() ? "" : best + "; ",
+                     replicates_from_cache_);
 }
 
 std::string Evaluator::ResolvedParametersText(const nlohmann::json& parameters) const {

@@ -18,6 +18,7 @@
 #include "study/config/study_spec.h"
 #include "study/runner/progress.h"
 #include "study/runner/task_runner.h"
+#include "study/store/evaluation_cache.h"
 #include "study/store/result_store.h"
 #include "study/virtual_test/interface.h"
 
@@ -65,6 +66,13 @@ class Evaluator {
   // Whether this evaluator's best is the store's best (the confirmation stage's references are
   // not candidates).
   void set_marks_store_best(bool marks) { marks_store_best_ = marks; }
+  // Replicates are looked up in `cache` before they run, and a successful run is stored there
+  // (evaluation_cache.h); nullptr (the default): no cache. Only the process that owns the store
+  // calls this, so under MPI the worker ranks never touch the cache.
+  void set_cache(const EvaluationCache* cache) { cache_ = cache; }
+  const EvaluationCache* cache() const { return cache_; }
+  // Replicates taken from the evaluation cache in this session.
+  std::int64_t replicates_from_cache() const { return replicates_from_cache_; }
   // Evaluations counted by an earlier stage, for the progress line.
   void set_progress_offset(std::int64_t offset) { offset_ = offset; }
 
@@ -102,6 +110,11 @@ class Evaluator {
 
  private:
   void Consider(const EvaluationRecord& r);
+  // The evaluation cache's key text of one replicate run (CanonicalKeyText), or "" when the run
+  // is not cached: no cache, or a test that cannot state its resolved options.
+  std::string CacheKeyText(const std::string& resolved_parameters, std::uint64_t seed) const;
+  // BestText() and, once some replicate came from the evaluation cache, how many did.
+  std::string ProgressText() const;
   // The test's options at these parameters, defaults filled in, as the record keeps them
   // (EvaluationRecord::resolved_parameters); "" when the test cannot say.
   std::string ResolvedParametersText(const nlohmann::json& parameters) const;
@@ -131,6 +144,8 @@ class Evaluator {
   std::int64_t best_index_ = -1;
   std::int64_t used_ = 0, computed_ = 0, reused_ = 0;  // used_ = computed_ + reused_
   std::int64_t replicates_reused_ = 0;
+  std::int64_t replicates_from_cache_ = 0;
+  const EvaluationCache* cache_ = nullptr;
   std::set<std::string> seen_;  // keys of the points used in this session
   double test_seconds_ = 0.0;
 };

@@ -10,6 +10,7 @@
 #include <ctime>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <set>
 
 #include "optimizers/doe.h"
@@ -431,6 +432,7 @@ struct EvaluationTally {
   std::int64_t computed = 0;
   std::int64_t reused = 0;
   std::int64_t replicates_reused = 0;
+  std::int64_t replicates_from_cache = 0;
   double test_seconds = 0.0;
 
   void Add(const Evaluator& e) {
@@ -438,6 +440,7 @@ struct EvaluationTally {
     computed += e.computed();
     reused += e.reused();
     replicates_reused += e.replicates_reused();
+    replicates_from_cache += e.replicates_from_cache();
     test_seconds += e.test_seconds();
   }
 };
@@ -479,6 +482,7 @@ void RunConfirmation(const StudySpec& spec, const std::string& metric, bool maxi
   const std::string confirm_metric = spec.confirm.metric.empty() ? metric : spec.confirm.metric;
   Evaluator confirmer(confirm_spec, runner, store, confirm_metric, maximize, progress);
   confirmer.set_progress_offset(tally.used);
+  confirmer.set_cache(screening.cache());
   std::vector<std::vector<double>> points =
       ConfirmationCandidates(spec, store, screening, feasible);
   // References are not candidates: they run in the same batch (so that ranks and jobs share
@@ -538,6 +542,8 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
   LocalTaskRunner local_runner(options.jobs);
   TaskRunner& runner = options.task_runner ? *options.task_runner : local_runner;
   Evaluator evaluator(spec, runner, *store, metric, maximize, progress);
+  std::optional<EvaluationCache> cache;
+  if (!options.cache_dir.empty()) evaluator.set_cache(&cache.emplace(options.cache_dir));
 
   // A point that breaks a constraint on the test's estimates is not run (recorded as skipped).
   const PrerunConstraints prerun(spec, *test);
@@ -604,6 +610,7 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
   outcome.computed = tally.computed;
   outcome.reused = tally.reused;
   outcome.replicates_reused = tally.replicates_reused;
+  outcome.replicates_from_cache = tally.replicates_from_cache;
   outcome.store_path = store->path();
   outcome.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -35,6 +35,10 @@ struct RunnerOptions {
   double progress_interval_s = 10.0;  // least time between two progress lines off a terminal
   TaskRunner* task_runner = nullptr;  // where runs happen; nullptr: in this process ...
   int jobs = 1;                       // ... with this many runs at a time (threads)
+  // The evaluation cache's directory (study/store/evaluation_cache.h): replicate runs another
+  // study already made are taken from it, and new successful ones stored. "" (the default): no
+  // cache — the CLI fills it from --cache DIR or INTERLOCK_CACHE_DIR.
+  std::string cache_dir;
 };
 
 struct StudyOutcome {
@@ -44,6 +48,8 @@ struct StudyOutcome {
   // Replicates taken from the store for evaluations an earlier session left incomplete (the
   // evaluation itself counts as computed).
   std::int64_t replicates_reused = 0;
+  // Replicates taken from the evaluation cache (RunnerOptions::cache_dir) instead of run.
+  std::int64_t replicates_from_cache = 0;
   std::int64_t best_index = -1;  // store index of the best evaluation
   double best_value = 0.0;       // its objective (calibrate: the metric's value)
   // The metric best_value is of: the objective's or calibration's, else (a single study or a

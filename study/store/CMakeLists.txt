@@ -8,6 +8,7 @@ find_package(nlohmann_json REQUIRED)
 add_library(interlock_store STATIC
   config_identity.cc
   crc32.cc
+  evaluation_cache.cc
   evaluation_record.cc
   file_io.cc
   hdf5_util.cc
