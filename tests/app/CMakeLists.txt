@@ -3,6 +3,7 @@
 add_executable(cli_tests
   cli_resume_test.cc
   cli_store_test.cc
+  cli_cache_test.cc
   cli_input_test.cc
   cli_design_space_test.cc
   cli_describe_test.cc

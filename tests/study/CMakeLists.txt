@@ -20,7 +20,8 @@ target_compile_definitions(config_tests PRIVATE
 gtest_discover_tests(config_tests DISCOVERY_TIMEOUT 60)
 
 # store_tests: the result store (study/store/).
-add_executable(store_tests store/result_store_test.cc store/record_codec_test.cc)
+add_executable(store_tests store/result_store_test.cc store/record_codec_test.cc
+               store/evaluation_cache_test.cc)
 target_link_libraries(store_tests PRIVATE interlock_store GTest::gtest_main)
 gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)
 
