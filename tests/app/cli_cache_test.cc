@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "support/cli_util.h"
+#include "tests/support/cli_util.h"
 
 namespace interlock {
 namespace {
@@ -47,7 +47,7 @@ std::unique_ptr<ResultStore> Open(const fs::path& out) {
   return ResultStore::OpenReadOnly((out / "results.h5").string());
 }
 
-std::string Run(const fs::path& config, const fs::path& out, const std::string& flags,
+std::string RunStudy(const fs::path& config, const fs::path& out, const std::string& flags,
                 int expect_status = 0) {
   const CliResult r = RunInterlock("run " + config.string() + " --out " + out.string() + " " +
                                    flags);
@@ -70,10 +70,10 @@ class CliCache : public ::testing::Test {
 };
 
 TEST_F(CliCache, AnotherStudyTakesTheSameRunFromTheCacheBitForBit) {
-  const std::string first = Run(a_, dir_ / "a", CacheFlag());
+  const std::string first = RunStudy(a_, dir_ / "a", CacheFlag());
   EXPECT_EQ(first.find("from cache"), std::string::npos) << first;
   EXPECT_EQ(Entries(cache_).size(), 2u);  // one entry per replicate run
-  const std::string second = Run(b_, dir_ / "b", CacheFlag());
+  const std::string second = RunStudy(b_, dir_ / "b", CacheFlag());
   EXPECT_NE(second.find("from cache: 2 replicate(s) taken from the evaluation cache " +
                         cache_.string()),
             std::string::npos)
@@ -94,7 +94,7 @@ TEST_F(CliCache, AnotherStudyTakesTheSameRunFromTheCacheBitForBit) {
   EXPECT_NE(bs.at(2).value, a0.value);  // another seed: another draw of the noise
 
   // A warm cache changes no stored number: the same study without the cache.
-  Run(b_, dir_ / "b-uncached", "--no-cache");
+  RunStudy(b_, dir_ / "b-uncached", "--no-cache");
   EXPECT_EQ(test::StoreEssentials(dir_ / "b"), test::StoreEssentials(dir_ / "b-uncached"));
   const auto u = Open(dir_ / "b-uncached");
   for (std::size_t r = 0; r < 3; ++r) {
@@ -103,11 +103,11 @@ TEST_F(CliCache, AnotherStudyTakesTheSameRunFromTheCacheBitForBit) {
 }
 
 TEST_F(CliCache, ATruncatedEntryStopsTheStudyNamingTheFile) {
-  Run(a_, dir_ / "a", CacheFlag());
+  RunStudy(a_, dir_ / "a", CacheFlag());
   const std::vector<fs::path> entries = Entries(cache_);
   ASSERT_EQ(entries.size(), 2u);
   for (const fs::path& e : entries) fs::resize_file(e, fs::file_size(e) / 2);
-  const std::string output = Run(b_, dir_ / "b", CacheFlag(), 1);
+  const std::string output = RunStudy(b_, dir_ / "b", CacheFlag(), 1);
   bool named = false;
   for (const fs::path& e : entries) named = named || output.find(e.string()) != std::string::npos;
   EXPECT_TRUE(named) << output;
@@ -116,24 +116,24 @@ TEST_F(CliCache, ATruncatedEntryStopsTheStudyNamingTheFile) {
 }
 
 TEST_F(CliCache, AForeignEntryIsRefusedNotUsed) {
-  Run(a_, dir_ / "a", CacheFlag());
+  RunStudy(a_, dir_ / "a", CacheFlag());
   std::vector<fs::path> entries = Entries(cache_);
   ASSERT_EQ(entries.size(), 2u);
   // Entry 0 given entry 1's content: well-formed, but another key's text under this name.
   fs::remove(entries[0]);
   fs::copy_file(entries[1], entries[0]);
-  const std::string output = Run(b_, dir_ / "b", CacheFlag(), 1);
+  const std::string output = RunStudy(b_, dir_ / "b", CacheFlag(), 1);
   EXPECT_NE(output.find(entries[0].string()), std::string::npos) << output;
   EXPECT_NE(output.find("another evaluation"), std::string::npos) << output;
   // --no-cache gets past it, and runs everything.
-  const std::string again = Run(b_, dir_ / "b2", "--no-cache");
+  const std::string again = RunStudy(b_, dir_ / "b2", "--no-cache");
   EXPECT_EQ(again.find("from cache"), std::string::npos) << again;
 }
 
 TEST_F(CliCache, NoCacheRunsAgainAndStoresNothing) {
-  Run(a_, dir_ / "a", CacheFlag());
+  RunStudy(a_, dir_ / "a", CacheFlag());
   const std::string entry = ReadText(Entries(cache_).at(0));
-  const std::string output = Run(b_, dir_ / "b", "--no-cache");
+  const std::string output = RunStudy(b_, dir_ / "b", "--no-cache");
   EXPECT_EQ(output.find("from cache"), std::string::npos) << output;
   EXPECT_EQ(Entries(cache_).size(), 2u);
   EXPECT_EQ(ReadText(Entries(cache_).at(0)), entry);
@@ -144,7 +144,7 @@ TEST_F(CliCache, NoCacheRunsAgainAndStoresNothing) {
 }
 
 TEST_F(CliCache, CacheClearEmptiesItAndLeavesOtherFiles) {
-  Run(a_, dir_ / "a", CacheFlag());
+  RunStudy(a_, dir_ / "a", CacheFlag());
   WriteText(cache_ / "notes.txt", "mine");
   const CliResult cleared = RunInterlock("cache clear " + CacheFlag());
   EXPECT_EQ(cleared.status, 0) << cleared.output;
@@ -152,7 +152,7 @@ TEST_F(CliCache, CacheClearEmptiesItAndLeavesOtherFiles) {
   const std::vector<fs::path> left = Entries(cache_);
   ASSERT_EQ(left.size(), 1u);
   EXPECT_EQ(left[0].filename(), "notes.txt");
-  const std::string output = Run(b_, dir_ / "b", CacheFlag());
+  const std::string output = RunStudy(b_, dir_ / "b", CacheFlag());
   EXPECT_EQ(output.find("from cache"), std::string::npos) << output;
   // Without a directory to clear: bad input, said.
   const CliResult none = RunInterlock("cache clear");
@@ -161,15 +161,15 @@ TEST_F(CliCache, CacheClearEmptiesItAndLeavesOtherFiles) {
 }
 
 TEST_F(CliCache, AnotherSeedOrOptionMisses) {
-  Run(a_, dir_ / "a", CacheFlag());
+  RunStudy(a_, dir_ / "a", CacheFlag());
   std::string other_seed = kStudyA;
   other_seed.replace(other_seed.find("\"base_seed\": 7"), 14, "\"base_seed\": 9");
-  const std::string seed_output = Run(WriteText(dir_ / "seed.json", other_seed), dir_ / "s",
+  const std::string seed_output = RunStudy(WriteText(dir_ / "seed.json", other_seed), dir_ / "s",
                                       CacheFlag());
   EXPECT_EQ(seed_output.find("from cache"), std::string::npos) << seed_output;
   std::string other_option = kStudyA;
   other_option.replace(other_option.find("\"noise_std\": 0.1"), 16, "\"noise_std\": 0.2");
-  const std::string option_output = Run(WriteText(dir_ / "option.json", other_option),
+  const std::string option_output = RunStudy(WriteText(dir_ / "option.json", other_option),
                                         dir_ / "o", CacheFlag());
   EXPECT_EQ(option_output.find("from cache"), std::string::npos) << option_output;
   EXPECT_EQ(Entries(cache_).size(), 6u);
