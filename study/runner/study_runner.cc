@@ -605,6 +605,10 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
                     outcome, best_text);
   }
   store->Finish(NowIso8601());
+  if (tally.replicates_from_cache > 0) {
+    best_text = fmt::format("{}; {} replicate(s) from cache",
+                            best_text.empty() ? "none" : best_text, tally.replicates_from_cache);
+  }
   progress.Finish(tally.used, best_text);
   outcome.evaluations = tally.used;
   outcome.computed = tally.computed;

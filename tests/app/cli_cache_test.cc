@@ -78,6 +78,7 @@ TEST_F(CliCache, AnotherStudyTakesTheSameRunFromTheCacheBitForBit) {
                         cache_.string()),
             std::string::npos)
       << second;
+  EXPECT_NE(second.find("2 replicate(s) from cache"), std::string::npos) << second;  // progress
   EXPECT_EQ(Entries(cache_).size(), 3u);  // seed 9 ran and was stored
 
   const auto a = Open(dir_ / "a"), b = Open(dir_ / "b");
