@@ -14,6 +14,7 @@
 
 #include "study/protocols/registry.h"
 #include "study/runner/study_design.h"
+#include "study/virtual_test/option_set.h"
 
 namespace interlock {
 namespace {
@@ -207,11 +208,18 @@ std::vector<std::int64_t> Evaluator::EvaluateBatch(const std::vector<std::vector
 std::string Evaluator::CacheKeyText(const std::string& resolved_parameters,
                                     std::uint64_t seed) const {
   if (!cache_ || resolved_parameters.empty()) return "";
-  EvaluationKey key{spec_.test.name, resolved_parameters, seed, 0};
+  nlohmann::json options = nlohmann::json::parse(resolved_parameters, nullptr, false);
+  // Options that never change a figure (a study's own specimen directory, progress lines) are
+  // not part of what identifies a run: two studies share it whatever their directories.
+  if (const OptionSetBase* declared = test_ ? test_->option_set() : nullptr;
+      declared && !options.is_discarded()) {
+    options = declared->WithoutNonResultOptions(options);
+  }
+  EvaluationKey key{spec_.test.name, options.is_discarded() ? resolved_parameters : options.dump(),
+                    seed, 0};
   // The engine's rule (WorldOptions::threads): a positive "threads" option is the count, 0 or
   // none is omp_get_max_threads() of the process that runs it — the same as this one's, for a
   // local run and for mpirun ranks started with the same environment.
-  const nlohmann::json options = nlohmann::json::parse(resolved_parameters, nullptr, false);
   if (options.is_object() && options.contains("threads") &&
       options["threads"].is_number_integer()) {
     key.threads = options["threads"].get<int>();

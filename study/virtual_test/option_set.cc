@@ -414,4 +414,22 @@ std::string OptionSetBase::DescribeText() const {
   return out.str();
 }
 
+void OptionSetBase::MarkLastOutsideResults() {
+  if (infos_.empty()) throw std::logic_error("OutsideResults() before any option");
+  infos_.back().changes_results = false;
+}
+
+nlohmann::json OptionSetBase::WithoutNonResultOptions(const nlohmann::json& resolved) const {
+  if (!resolved.is_object()) return resolved;
+  nlohmann::json out = resolved;
+  for (const OptionInfo& info : infos_) {
+    if (!info.changes_results) {
+      out.erase(info.name);
+    } else if (info.nested && out.contains(info.name)) {
+      out[info.name] = info.nested->WithoutNonResultOptions(out[info.name]);
+    }
+  }
+  return out;
+}
+
 }  // namespace interlock

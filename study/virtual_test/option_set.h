@@ -77,6 +77,9 @@ struct OptionInfo {
   // Non-empty for a family of numbered keys (IndexedNumbers): "x" for x0, x1, ...; the name is
   // then "x0, x1, ...".
   std::string index_prefix;
+  // False for an option that never changes a figure the test reports (where files go, progress
+  // lines): left out of the evaluation cache's key, so that two studies share their runs.
+  bool changes_results = true;
 };
 
 // Whether `key` is `prefix` followed by an index (0, or digits without a leading zero); the
@@ -99,11 +102,16 @@ class OptionSetBase {
   // Human-readable table for `interlock describe TEST`: name, unit, default, range,
   // description; nested objects' options as "geogrid.radius_multiplier".
   std::string DescribeText() const;
+  // `resolved` (ResolvedParameters) without the options declared OutsideResults(), nested
+  // objects included: what identifies a run's figures (the evaluation cache's key).
+  nlohmann::json WithoutNonResultOptions(const nlohmann::json& resolved) const;
 
  protected:
   explicit OptionSetBase(std::string description) : description_(std::move(description)) {}
   // Adds an option's info; throws std::logic_error for a name declared twice.
   void AddInfo(OptionInfo info);
+  // Marks the option declared last as not changing any figure (OutsideResults()).
+  void MarkLastOutsideResults();
   // "unknown key (allowed: a, b, c)", the names in alphabetical order.
   std::string UnknownKeyRule() const;
 
@@ -209,6 +217,12 @@ class OptionSet : public OptionSetBase {
                   JsonCheck check);
   // A rule over several fields, run after all fields were read without issues.
   OptionSet& Rule(RuleFunction rule);
+  // Marks the option declared just before as one that never changes a reported figure (a
+  // directory for cached files, progress logging): it is kept out of the evaluation cache key.
+  OptionSet& OutsideResults() {
+    MarkLastOutsideResults();
+    return *this;
+  }
 
   T Defaults() const;
   // Reads every field (absent -> its default), reports EVERY issue (wrong type, out of range,

@@ -242,7 +242,9 @@ void DeclareLoading(OptionSet<O>& s) {
               "the continuum baseline: load = stop_force on the plate's radius, N = cycles")
       .String("specimen_cache", &O::specimen_cache, "", {},
               "directory of prepared specimens (\"\": none; a study sets DIR/specimens)")
-      .Boolean("log_progress", &O::log_progress, false, "a line per stage and cycle on stderr");
+      .OutsideResults()
+      .Boolean("log_progress", &O::log_progress, false, "a line per stage and cycle on stderr")
+      .OutsideResults();
 }
 
 // An InputError of the specimen's or the plate's validation, as an issue at its parameter.

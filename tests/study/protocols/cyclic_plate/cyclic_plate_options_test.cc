@@ -107,5 +107,25 @@ TEST(CyclicPlateOptions, EveryMetricHasItsUnitAndTheDeclarationIsPublished) {
   EXPECT_EQ(ks->default_rule, "normal_stiffness / 2");
 }
 
+// Two studies keep their prepared specimens in their own directories and may log or not: the
+// same run either way, so the evaluation cache's key (WithoutNonResultOptions) leaves those
+// options out, and keeps every option that changes a figure or asks for output (frames).
+TEST(CyclicPlateOptions, TheCacheKeyLeavesOutWhereFilesGoButNotWhatChangesTheRun) {
+  const std::unique_ptr<VirtualTest> test = MakeVirtualTest("cyclic_plate");
+  ASSERT_NE(test, nullptr);
+  const nlohmann::json a = test->ResolvedParameters(
+      {{"specimen_cache", "/tmp/study-a/specimens"}, {"log_progress", true}, {"cycles", 30}});
+  const nlohmann::json b = test->ResolvedParameters(
+      {{"specimen_cache", "/tmp/study-b/specimens"}, {"cycles", 30}});
+  ASSERT_NE(a, b);
+  const OptionSetBase& declared = *test->option_set();
+  EXPECT_EQ(declared.WithoutNonResultOptions(a), declared.WithoutNonResultOptions(b));
+  EXPECT_FALSE(declared.WithoutNonResultOptions(a).contains("specimen_cache"));
+  EXPECT_TRUE(declared.WithoutNonResultOptions(a).contains("frame_cycles"));
+  EXPECT_TRUE(declared.WithoutNonResultOptions(a).contains("geogrid"));
+  const nlohmann::json c = test->ResolvedParameters({{"cycles", 31}});
+  EXPECT_NE(declared.WithoutNonResultOptions(c), declared.WithoutNonResultOptions(b));
+}
+
 }  // namespace
 }  // namespace interlock
