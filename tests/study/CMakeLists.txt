@@ -72,10 +72,11 @@ add_executable(gradation_tests
 target_link_libraries(gradation_tests PRIVATE interlock_gradation GTest::gtest_main)
 gtest_discover_tests(gradation_tests DISCOVERY_TIMEOUT 60)
 
-# lab_method_tests: the rut-curve fits (study/lab/metrics/) and the Giroud & Han method
-# (study/lab/design_methods/).
+# lab_method_tests: the rut-curve fits and shakedown range (study/lab/metrics/) and the Giroud &
+# Han method (study/lab/design_methods/).
 add_executable(lab_method_tests
   lab/metrics/rut_fit_test.cc
+  lab/metrics/shakedown_test.cc
   lab/design_methods/giroud_han_test.cc
 )
 target_link_libraries(lab_method_tests PRIVATE interlock_lab_metrics interlock_design_methods
