@@ -6,7 +6,10 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <vector>
+
+#include "study/lab/metrics/shakedown.h"
 
 namespace interlock {
 namespace {
@@ -36,7 +39,42 @@ std::string Fraction(const Stat& s) {
 // An option's value to three figures, "-" when the store does not say.
 std::string Figure(double x) { return std::isfinite(x) ? fmt::format("{:.3g}", x) : "-"; }
 
+// A small length in millimetres (or a rate in mm per cycle) to three figures, ± its standard
+// error over replicates; "-" when missing.
+std::string SmallMm(const Stat& s) {
+  if (!std::isfinite(s.mean)) return "-";
+  if (s.n > 1) return fmt::format("{:.3g} ± {:.2g}", 1e3 * s.mean, 1e3 * s.std_error);
+  return fmt::format("{:.3g}", 1e3 * s.mean);
+}
+
+std::string Csv(double x) { return std::isfinite(x) ? fmt::format("{:.17g}", x) : ""; }
+
 }  // namespace
+
+std::string ShakedownLetters(const EvaluationRecord& e, const std::string& metric) {
+  std::set<int> ranges;
+  for (const ReplicateResult& r : e.replicates) {
+    if (r.status != EvaluationStatus::kOk) continue;
+    const auto it = r.metrics.find(metric);
+    if (it != r.metrics.end() && std::isfinite(it->second)) {
+      ranges.insert(static_cast<int>(std::lround(it->second)));
+    }
+  }
+  std::string letters;
+  for (int range : ranges) {
+    letters += (letters.empty() ? "" : "/") + std::string(cyclic::ShakedownRangeLetter(range));
+  }
+  return letters.empty() ? "-" : letters;
+}
+
+bool BeyondShakedownB(const EvaluationRecord& e) {
+  for (const ReplicateResult& r : e.replicates) {
+    if (r.status != EvaluationStatus::kOk) continue;
+    const auto it = r.metrics.find("shakedown_range");
+    if (it != r.metrics.end() && it->second > 2.5) return true;
+  }
+  return false;
+}
 
 const ThesisCyclicResult* FindThesisCase(const std::string& product, double dmax_over_rib,
                                          double size_ratio, double fines_mass_fraction) {
@@ -70,18 +108,26 @@ void WriteCyclicTable(const ResultStore& store, const StudySpec& spec, const std
       "contact force reaches the stop force; mean ± standard error over the replicates; benefit = "
       "1 − rut / rut without geogrid. \"extrap.\" = power-law fit a·N^b of the run's rut curve "
       "evaluated at the extrapolation cycle. Porosity: of the prepared layer, before loading. "
-      "Thesis: Peralta (2016) §5.3.3, 500 cycles.\n\n"
+      "Thesis: Peralta (2016) §5.3.3, 500 cycles. rut(1), rut(100): after cycles 1 and 100; late "
+      "slope: least-squares slope of the rut from cycle 100 on (the last half of the cycles in "
+      "runs under 200); rebound: mean plate rise on unloading over the last 10 cycles; range: "
+      "Werkmeister et al.'s (2001) shakedown range A/B/C of the late permanent strain rate, as "
+      "adapted to a short test in study/lab/metrics/shakedown.h (one letter per range the "
+      "replicates fell in).\n\n"
       "| case | Dmax/rib | Dmax [mm] | PSR | fines | porosity | porosity, no geogrid | cycles | "
       "replicates | rut [mm] | rut, no geogrid [mm] | benefit [%] | rut extrap. [mm] | no geogrid "
       "extrap. [mm] | benefit extrap. [%] | thesis rut [mm] | thesis no geogrid [mm] | thesis "
-      "benefit [%] |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+      "benefit [%] | rut(1) [mm] | rut(100) [mm] | late slope [mm/cycle] | rebound [mm] | range "
+      "|\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+      "\n",
       store.study_name(), product);
   csv << "evaluation,case,dmax_over_rib,coarse_diameter,size_ratio,fines_mass_fraction,cycles,"
          "replicates,rut,rut_se,rut_unstabilized,rut_unstabilized_se,geogrid_benefit,"
          "rut_power_extrapolated,rut_unstabilized_power_extrapolated,"
          "geogrid_benefit_extrapolated,thesis_rut,thesis_rut_unstabilized,layer_porosity,"
-         "layer_porosity_unstabilized\n";
+         "layer_porosity_unstabilized,rut_cycle_1,rut_cycle_100,rut_slope_late,resilient_rebound,"
+         "shakedown_range\n";
   for (const EvaluationRecord& e : store.evaluations()) {
     // What each evaluation ran with, from its resolved options (no default repeated here).
     const double dmax_over_rib = Number(spec, e, "/dmax_over_rib");
@@ -103,21 +149,28 @@ void WriteCyclicTable(const ResultStore& store, const StudySpec& spec, const std
       t_bare = fmt::format("{:.1f}", 1e3 * thesis->rut_unstabilized);
       t_benefit = fmt::format("{:.0f}", 100 * (1.0 - thesis->rut_stabilized / thesis->rut_unstabilized));
     }
+    const Stat rut_1 = Of(e, "rut_cycle_1"), rut_100 = Of(e, "rut_cycle_100");
+    const Stat slope = Of(e, "rut_slope_late"), rebound = Of(e, "resilient_rebound");
+    const std::string range = ShakedownLetters(e);
     md << fmt::format("| {} | {} | {:.1f} | {} | {} | {} | {} | {:.0f} | {} | {} | {} | "
-                      "{} | {} | {} | {} | {} | {} | {} |\n",
+                      "{} | {} | {} | {} | {} | {} | {} |",
                       name, Figure(dmax_over_rib), 1e3 * dmax.mean, Figure(size_ratio),
                       Figure(fines), Fraction(porosity),
                       Fraction(bare_porosity), cycles.mean, rut.n,
                       Mm(rut), Mm(bare), Percent(benefit), Mm(rut_x), Mm(bare_x),
                       Percent(benefit_x), t_rut, t_bare, t_benefit);
+    md << fmt::format(" {} | {} | {} | {} | {} |\n", Mm(rut_1), Mm(rut_100), SmallMm(slope),
+                      SmallMm(rebound), range);
     csv << fmt::format("{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{:.17g},{:.17g},"
-                       "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{:.17g},{:.17g}\n",
+                       "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{:.17g},{:.17g}",
                        e.index, name, dmax_over_rib, dmax.mean, size_ratio, fines, cycles.mean,
                        rut.n, rut.mean, rut.std_error, bare.mean, bare.std_error, benefit.mean,
                        rut_x.mean, bare_x.mean, benefit_x.mean,
                        thesis ? fmt::format("{:.17g}", thesis->rut_stabilized) : "",
                        thesis ? fmt::format("{:.17g}", thesis->rut_unstabilized) : "",
                        porosity.mean, bare_porosity.mean);
+    csv << fmt::format(",{},{},{},{},{}\n", Csv(rut_1.mean), Csv(rut_100.mean), Csv(slope.mean),
+                       Csv(rebound.mean), range == "-" ? "" : range);
   }
   md.close();
   csv.close();

@@ -2,7 +2,9 @@
 // evaluated gradation, the rut of the stabilized case and of its unstabilized twin (mean and
 // standard error over the replicates), the geogrid's benefit, the power-law extrapolations, and —
 // where the gradation is one of the thesis's — Peralta's (2016, §5.3.3, Figures 5.12-5.13)
-// 500-cycle ruts beside them. Read from the result store alone, like every report table.
+// 500-cycle ruts beside them; then what the rut curve says beyond its last value: the rut after
+// cycles 1 and 100, its late slope, the elastic rebound and the shakedown range. Read from the
+// result store alone, like every report table.
 #pragma once
 
 #include <string>
@@ -25,6 +27,15 @@ const ThesisCyclicResult* FindThesisCase(const std::string& product, double dmax
 // The thesis case evaluation e ran, from the options it ran with (report_stats::Option), or
 // nullptr.
 const ThesisCyclicResult* ThesisCaseOf(const StudySpec& spec, const EvaluationRecord& e);
+
+// The shakedown ranges (study/lab/metrics/shakedown.h) `metric` ("shakedown_range" or
+// "shakedown_range_unstabilized") gives e's successful replicates, as their distinct letters
+// ("A", "A/C"); "-" when none reported one.
+std::string ShakedownLetters(const EvaluationRecord& e,
+                             const std::string& metric = "shakedown_range");
+// True when a successful replicate of e (the case with the geogrid, or the only one) ended
+// beyond range B: incremental collapse (C), a layer still failing at its last cycle.
+bool BeyondShakedownB(const EvaluationRecord& e);
 
 // Writes the two files into `directory` and lists them in `files`. Throws StoreError on I/O
 // failure.

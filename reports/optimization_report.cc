@@ -96,6 +96,12 @@ std::string ReferenceName(const StudySpec& spec, const EvaluationRecord& e) {
   return "";
 }
 
+// A cyclic design whose run was still in incremental collapse (shakedown range C) at its last
+// cycle: its rut is no settled figure, whatever its rank (cyclic_table.h).
+std::string ShakedownFlag(const EvaluationRecord& e) {
+  return BeyondShakedownB(e) ? "range C" : "";
+}
+
 double Minimized(const StudySpec& spec, const EvaluationRecord& e) {
   const bool maximize = spec.objective && spec.objective->sense == ObjectiveSense::kMaximize;
   return maximize ? -e.objective : e.objective;
@@ -221,6 +227,11 @@ void AddBest(std::string& md, const ResultStore& store, const StudySpec& spec,
       Add(md, "- Giroud & Han (2004) for this layer and load: {} mm with the geogrid, {} mm without "
           "(at the same number of cycles; continuum method, blind to the gradation)\n",
           Mm(Of(*best, "giroud_han_rut")), Mm(Of(*best, "giroud_han_rut_unstabilized")));
+      if (BeyondShakedownB(*best)) {
+        Add(md, "- **flag: shakedown range C** (incremental collapse: the rut's rate had not "
+            "decayed by the last cycle; study/lab/metrics/shakedown.h): its rut is not a settled "
+            "one\n");
+      }
     }
   }
 }
@@ -237,8 +248,8 @@ void AddConfirmed(std::string& md, const ResultStore& store, const StudySpec& sp
     Add(md, "\n## Confirmed and reference designs ({})\n\n", FidelityText(store, spec, true));
     Add(md, "| evaluation | design | point | {} | status |{}\n|---|---|---|---|---|{}\n",
         ObjectiveMetric(spec, true),
-        cyclic ? " rut [mm] | rut without geogrid [mm] | thesis with / without [mm] | Giroud-Han with / without [mm] |" : "",
-        cyclic ? "---|---|---|---|" : "");
+        cyclic ? " rut [mm] | rut without geogrid [mm] | thesis with / without [mm] | Giroud-Han with / without [mm] | flag |" : "",
+        cyclic ? "---|---|---|---|---|" : "");
     for (const EvaluationRecord* r : confirmed) {
       std::string name = ReferenceName(spec, *r);
       if (r->phase == "confirm") name = name.empty() ? "candidate" : "candidate, " + name;
@@ -250,6 +261,7 @@ void AddConfirmed(std::string& md, const ResultStore& store, const StudySpec& sp
         Add(md, " {} | {} | {} | {} / {} |", Mm(Of(*r, "rut")), Mm(Of(*r, "rut_unstabilized")),
             t ? fmt::format("{} {:.1f} / {:.1f}", t->name, 1e3 * t->rut_stabilized, 1e3 * t->rut_unstabilized) : "-",
             Mm(Of(*r, "giroud_han_rut")), Mm(Of(*r, "giroud_han_rut_unstabilized")));
+        Add(md, " {} |", ShakedownFlag(*r));
       }
       Add(md, "\n");
     }
@@ -296,8 +308,8 @@ void AddScreened(std::string& md, const ResultStore& store, const StudySpec& spe
   });
   Add(md, "\n## Screened designs, best first ({})\n\n", FidelityText(store, spec, false));
   Add(md, "| rank | evaluation | phase | point | {} | status |{}\n|---|---|---|---|---|---|{}\n",
-      ObjectiveMetric(spec, false), cyclic ? " rut [mm] | rut without [mm] | particles |" : "",
-      cyclic ? "---|---|---|" : "");
+      ObjectiveMetric(spec, false), cyclic ? " rut [mm] | rut without [mm] | particles | flag |" : "",
+      cyclic ? "---|---|---|---|" : "");
   int rank = 0;
   for (const EvaluationRecord* r : screened) {
     const bool ok = r->status == EvaluationStatus::kOk;
@@ -308,6 +320,7 @@ void AddScreened(std::string& md, const ResultStore& store, const StudySpec& spe
       const Stat coarse = Of(*r, "coarse_count"), fine = Of(*r, "fine_count");
       Add(md, " {} | {} | {} |", Mm(Of(*r, "rut")), Mm(Of(*r, "rut_unstabilized")),
           std::isfinite(coarse.mean) ? fmt::format("{:.0f}", coarse.mean + fine.mean) : "-");
+      Add(md, " {} |", ShakedownFlag(*r));
     }
     Add(md, "\n");
   }

@@ -8,7 +8,9 @@
 //    vs confirmation);
 //  - the confirmed designs and the reference designs (the thesis's BM50 and BM70 with their
 //    published ruts);
-//  - every screened design ranked (skipped ones with the constraint they broke);
+//  - every screened design ranked (skipped ones with the constraint they broke); a cyclic design
+//    whose run was still in shakedown range C (incremental collapse) at its last cycle is
+//    flagged there, among the confirmed ones and at the best design;
 //  - the sensitivity of the objective to each variable around the optimum: a local linear
 //    least-squares fit over the screened designs nearest the best one (no extra runs), with the
 //    slopes' standard errors.

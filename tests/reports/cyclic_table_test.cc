@@ -98,5 +98,59 @@ TEST(CyclicTable, AStoreWhoseConfigDoesNotParseStillHasItsTables) {
   std::filesystem::remove_all(dir);
 }
 
+// What the rut curve says beyond its last value: rut(1), rut(100) ("-": the run had fewer
+// cycles), the late slope in mm per cycle, the rebound and the shakedown ranges of the
+// replicates.
+TEST(CyclicTable, RutCurveColumns) {
+  EvaluationRecord record = Bm50Record(kBm50Options);
+  const double slopes[] = {1e-5, 2e-5}, ranges[] = {1, 2};
+  for (std::size_t k = 0; k < record.replicates.size(); ++k) {
+    std::map<std::string, double>& m = record.replicates[k].metrics;
+    m["rut_cycle_1"] = 2e-3;
+    m["rut_slope_late"] = slopes[k];
+    m["resilient_rebound"] = 3e-4;
+    m["shakedown_range"] = ranges[k];
+  }
+  const std::string dir = StoreWith("cyclic-curve", kBm50Config, std::move(record));
+  const auto store = ResultStore::OpenReadOnly(dir);
+  WriteReportTables(*store, dir + "/report");
+  const std::string md = dir + "/report/cyclic.md";
+  EXPECT_TRUE(Contains(md, "| rut(1) [mm] | rut(100) [mm] | late slope [mm/cycle] | rebound [mm] "
+                           "| range |"));
+  EXPECT_TRUE(Contains(md, "| 14.2 | 21.2 | 33 | 2.0 ± 0.0 | - | 0.015 ± 0.005 | 0.3 ± 0 | A/B |"));
+  EXPECT_TRUE(Contains(dir + "/report/cyclic.csv",
+                       ",0.002,,1.5000000000000002e-05,0.00029999999999999997,A/B\n"));
+  std::filesystem::remove_all(dir);
+}
+
+// A design whose run ended in shakedown range C is flagged in the optimization report: in the
+// ranking and at the best design.
+TEST(OptimizationReport, FlagsADesignStillInIncrementalCollapse) {
+  constexpr const char* kConfig = R"({"name": "opt-flag", "kind": "optimize",
+      "test": {"name": "cyclic_plate", "parameters": {"cycles": 10}},
+      "design": {"variables": [{"name": "dmax_over_rib", "lower": 0.3, "upper": 1.0}]},
+      "search": {"algorithm": "LN_COBYLA", "maxeval": 5},
+      "objective": {"metric": "rut", "sense": "minimize"}})";
+  std::vector<EvaluationRecord> records;
+  for (const auto& [x, range] : {std::pair{0.5, 3.0}, std::pair{0.7, 1.0}}) {
+    EvaluationRecord r = Bm50Record(kBm50Options);
+    r.phase = "search";
+    r.point = {x};
+    for (ReplicateResult& rep : r.replicates) rep.metrics["shakedown_range"] = range;
+    records.push_back(r);
+  }
+  const std::string dir = StoreWith("opt-flag", kConfig, std::move(records));
+  const auto store = ResultStore::OpenReadOnly(dir);
+  WriteReportTables(*store, dir + "/report");
+  const std::string md = dir + "/report/optimization.md";
+  ASSERT_TRUE(std::filesystem::exists(md));
+  EXPECT_TRUE(Contains(md, "| particles | flag |"));
+  EXPECT_TRUE(Contains(md, "| 0 | search | dmax_over_rib = 0.5 |"));
+  EXPECT_TRUE(Contains(md, "| - | range C |\n"));  // evaluation 0's row ends so ...
+  EXPECT_TRUE(Contains(md, "| - |  |\n"));         // ... and evaluation 1's carries no flag
+  EXPECT_TRUE(Contains(md, "**flag: shakedown range C**"));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace interlock

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -12,6 +13,7 @@
 #include "study/protocols/cyclic_plate/layer_specimen.h"
 #include "study/protocols/cyclic_plate/plate_load.h"
 #include "study/lab/metrics/rut_fit.h"
+#include "study/lab/metrics/shakedown.h"
 #include "study/lab/design_methods/giroud_han.h"
 #include "study/lab/gradation/packing.h"
 #include "study/store/sha256.h"
@@ -78,6 +80,28 @@ struct CaseResult {
   cy::PlateTestResult test;
   std::vector<double> cycles, rut;
 };
+
+// What the rut curve of one case says beyond its last value (shakedown.h): the rut after cycles
+// 1 and 100, the late slope, the elastic rebound and Werkmeister's shakedown range. Names:
+// `rut_prefix` ("rut" or "rut_unstabilized") for the rut figures, `suffix` ("" or
+// "_unstabilized") for the others.
+void ReportRutCurve(const CaseResult& c, double layer_thickness, const std::string& rut_prefix,
+                    const std::string& suffix, TestOutcome& out) {
+  const std::vector<cy::CycleRecord>& cycles = c.test.cycles;
+  if (cycles.empty()) return;
+  out.metrics[rut_prefix + "_cycle_1"] = c.rut.front();
+  if (c.rut.size() >= 100) out.metrics[rut_prefix + "_cycle_100"] = c.rut[99];
+  const double slope = cy::LateRutSlope(c.rut);
+  if (std::isfinite(slope)) out.metrics[rut_prefix + "_slope_late"] = slope;
+  const std::size_t last = std::min<std::size_t>(10, cycles.size());
+  double rebound = 0.0;
+  for (std::size_t k = cycles.size() - last; k < cycles.size(); ++k) {
+    rebound += cycles[k].unloaded_height - cycles[k].plate_height;
+  }
+  out.metrics["resilient_rebound" + suffix] = rebound / static_cast<double>(last);
+  const cy::ShakedownClassification shakedown = cy::ClassifyShakedown(c.rut, layer_thickness);
+  if (shakedown.ok) out.metrics["shakedown_range" + suffix] = shakedown.range;
+}
 
 CaseResult RunCase(const CyclicPlateOptions& o, const cy::SpecimenSpec& spec,
                    const cy::PlateTestOptions& plate_options, std::uint64_t seed,
@@ -168,7 +192,22 @@ std::vector<MetricInfo> CyclicPlateTest::MetricInfos() const {
       {"rut_log_b", "m", "b of the logarithmic fit"},
       {"rut_log_r2", "1", "R² of the logarithmic fit"},
       {"rut_log_extrapolated", "m", "logarithmic rut at N = extrapolate_to"},
+      {"rut_cycle_1", "m", "rut after the first cycle"},
+      {"rut_cycle_100", "m", "rut after cycle 100 (runs of at least 100 cycles)"},
+      {"rut_slope_late", "m/cycle",
+       "least-squares slope of rut against cycle over cycles 100..last (at least 200 cycles run), "
+       "else over the last half of the cycles"},
+      {"resilient_rebound", "m",
+       "mean over the last 10 cycles of the plate's rise from stop_force to the end of unloading"},
+      {"shakedown_range", "",
+       "Werkmeister et al.'s (2001) range from the late permanent strain rate: 1 A (shakedown), "
+       "2 B (plastic creep), 3 C (incremental collapse); at least 5 cycles (shakedown.h)"},
       {"rut_unstabilized", "m", "the twin's rut at its last cycle (twin only)"},
+      {"rut_unstabilized_cycle_1", "m", "the twin's rut after the first cycle"},
+      {"rut_unstabilized_cycle_100", "m", "the twin's rut after cycle 100"},
+      {"rut_unstabilized_slope_late", "m/cycle", "the twin's rut_slope_late"},
+      {"resilient_rebound_unstabilized", "m", "the twin's resilient_rebound"},
+      {"shakedown_range_unstabilized", "", "the twin's shakedown_range"},
       {"rut_unstabilized_power_extrapolated", "m", "the twin's power-law rut at extrapolate_to"},
       {"rut_unstabilized_log_extrapolated", "m", "the twin's logarithmic rut at extrapolate_to"},
       {"geogrid_benefit", "1", "1 − rut / rut_unstabilized (twin only)"},
@@ -275,7 +314,9 @@ std::string CyclicPlateTest::MetricUnavailableWith(const CyclicPlateOptions& o,
                                                    const std::string& metric) const {
   const bool twin_metric = metric.rfind("rut_unstabilized", 0) == 0 ||
                            metric.rfind("geogrid_benefit", 0) == 0 ||
-                           metric == "layer_porosity_unstabilized";
+                           metric == "layer_porosity_unstabilized" ||
+                           metric == "resilient_rebound_unstabilized" ||
+                           metric == "shakedown_range_unstabilized";
   const bool geogrid_metric = metric.rfind("bond_", 0) == 0 || metric == "broken_bonds" ||
                               metric == "particles_in_apertures";
   if (geogrid_metric && !o.stabilized) {
@@ -290,6 +331,23 @@ std::string CyclicPlateTest::MetricUnavailableWith(const CyclicPlateOptions& o,
   if (twin_metric && !o.twin) {
     return "'" + metric + "' needs the unstabilized twin of each specimen: set twin: true in "
            "/test/parameters";
+  }
+  // Figures of the rut curve that need enough cycles (ReportRutCurve).
+  const auto ends_with = [&](const std::string& tail) {
+    return metric.size() >= tail.size() &&
+           metric.compare(metric.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  if (ends_with("_cycle_100") && o.cycles < 100) {
+    return "'" + metric + "' is the rut after cycle 100, and this study runs " +
+           std::to_string(o.cycles) + " cycles: set cycles >= 100";
+  }
+  if (metric.rfind("shakedown_range", 0) == 0 && o.cycles < 5) {
+    return "'" + metric + "' compares the rut's rates in the second and last fifths of the "
+           "cycles, and this study runs " + std::to_string(o.cycles) + ": set cycles >= 5";
+  }
+  if (ends_with("_slope_late") && o.cycles < 2) {
+    return "'" + metric + "' is a slope over the last cycles, and this study runs 1: set "
+           "cycles >= 2";
   }
   return "";
 }
@@ -335,6 +393,7 @@ void ReportMainCase(const CaseResult& main, const CyclicPlateOptions& o, TestOut
       out.metrics["particles_in_apertures"] = last.particles_in_apertures;
     }
   }
+  ReportRutCurve(main, o.layer_thickness, "rut", "", out);
   ReportFits(main.cycles, main.rut, o, "rut", out);
 }
 
@@ -415,6 +474,7 @@ void RunTwin(const CaseResult& main, const CyclicPlateOptions& o, const cy::Spec
   } else if (!twin.rut.empty()) {
     const double bare_rut = twin.rut.back();
     out.metrics["rut_unstabilized"] = bare_rut;
+    ReportRutCurve(twin, bare.layer_thickness, "rut_unstabilized", "_unstabilized", out);
     if (bare_rut > 0.0) out.metrics["geogrid_benefit"] = 1.0 - out.metrics["rut"] / bare_rut;
     const auto a = out.metrics.find("rut_power_extrapolated");
     const auto b = out.metrics.find("rut_unstabilized_power_extrapolated");

@@ -139,6 +139,7 @@ void Unload(World& world, ClumpId plate, const PlateTestOptions& options, int cy
     if (world.clumps().contact_force[plate].z <= options.seating_force) break;
   }
   r.unload_duration = world.time() - unload_start;
+  r.unloaded_height = world.clumps().position[plate].z;
 }
 
 // The layer's state after a cycle: porosity profile, the slabs beside the geogrid, its bonds.

@@ -22,12 +22,12 @@
 // an overlap — `guided = false` gives that free clump. It is put back flat and centred at each
 // drop either way.
 //
-// Recorded per cycle: plate centre height and rut, peak plate contact force, the porosity
-// profile in slabs through the depth (and the slabs just above and below the geogrid), geogrid
-// bond statistics (largest tensile and compressive normal force, mean |F̄n|, broken bonds) and
-// the aggregate particles that lie in the apertures (their sphere crosses the geogrid's mean
-// plane). A cycle that does not reach stop_force within max_cycle_time ends the test with a
-// message (the layer gave way, or the plate is too light).
+// Recorded per cycle: plate centre height and rut, its height after unloading, peak plate
+// contact force, the porosity profile in slabs through the depth (and the slabs just above and
+// below the geogrid), geogrid bond statistics (largest tensile and compressive normal force,
+// mean |F̄n|, broken bonds) and the aggregate particles that lie in the apertures (their sphere
+// crosses the geogrid's mean plane). A cycle that does not reach stop_force within
+// max_cycle_time ends the test with a message (the layer gave way, or the plate is too light).
 #pragma once
 
 #include <cstdint>
@@ -82,6 +82,9 @@ struct CycleRecord {
   double peak_force = 0.0;    // largest plate contact force in the cycle [N]
   double duration = 0.0;      // simulated [s]
   double unload_duration = 0.0;  // of which raising the plate to seating_force (or free) [s]
+  // Plate centre height where the unloading ended (its force down to seating_force, or free) [m]:
+  // unloaded_height − plate_height is the cycle's elastic rebound.
+  double unloaded_height = 0.0;
   std::vector<double> porosity_profile;  // slabs of porosity_slice from z = 0 up [-]
   double porosity_above_geogrid = 0.0;   // slab of porosity_slice above the geogrid plane [-]
   double porosity_below_geogrid = 0.0;   // ... below it [-] (0 without a geogrid)

@@ -3,6 +3,7 @@
 // the metrics its parameters rule out.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <nlohmann/json.hpp>
@@ -111,6 +112,38 @@ TEST(CyclicPlateEstimate, TwinMetricsNeedTheTwin) {
             std::string::npos);
   EXPECT_NE(test->MetricUnavailable({{"stabilized", false}}, "bond_max_tension"), "");
   EXPECT_EQ(test->MetricUnavailable({{"stabilized", false}}, "rut"), "");
+}
+
+// The rut-curve figures that need cycles a study does not run are refused at check time, not
+// missing from every evaluation.
+TEST(CyclicPlateEstimate, RutCurveFiguresNeedEnoughCycles) {
+  const auto test = MakeVirtualTest("cyclic_plate");
+  EXPECT_NE(test->MetricUnavailable({{"cycles", 99}}, "rut_cycle_100").find("cycles >= 100"),
+            std::string::npos);
+  EXPECT_EQ(test->MetricUnavailable({{"cycles", 100}}, "rut_cycle_100"), "");
+  EXPECT_NE(test->MetricUnavailable({{"cycles", 30}, {"twin", true}}, "rut_unstabilized_cycle_100"),
+            "");
+  EXPECT_NE(test->MetricUnavailable({{"cycles", 4}}, "shakedown_range").find("cycles >= 5"),
+            std::string::npos);
+  EXPECT_EQ(test->MetricUnavailable({{"cycles", 5}}, "shakedown_range"), "");
+  EXPECT_NE(test->MetricUnavailable({{"cycles", 1}}, "rut_slope_late"), "");
+  EXPECT_EQ(test->MetricUnavailable({{"cycles", 5}}, "rut_slope_late"), "");
+  EXPECT_EQ(test->MetricUnavailable({{"cycles", 1}}, "rut_cycle_1"), "");
+  EXPECT_EQ(test->MetricUnavailable({{"cycles", 1}}, "resilient_rebound"), "");
+  // The twin's figures need the twin.
+  EXPECT_NE(test->MetricUnavailable({{"cycles", 5}}, "shakedown_range_unstabilized")
+                .find("twin: true"),
+            std::string::npos);
+  EXPECT_NE(test->MetricUnavailable({{"cycles", 5}}, "resilient_rebound_unstabilized"), "");
+  EXPECT_EQ(test->MetricUnavailable({{"cycles", 5}, {"twin", true}},
+                                    "resilient_rebound_unstabilized"),
+            "");
+  const std::vector<std::string> metrics = test->Metrics();
+  for (const char* m : {"rut_cycle_1", "rut_cycle_100", "rut_slope_late", "resilient_rebound",
+                        "shakedown_range", "rut_unstabilized_slope_late",
+                        "shakedown_range_unstabilized"}) {
+    EXPECT_NE(std::find(metrics.begin(), metrics.end(), m), metrics.end()) << m;
+  }
 }
 
 }  // namespace

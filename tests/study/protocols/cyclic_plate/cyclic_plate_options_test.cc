@@ -79,7 +79,7 @@ TEST(CyclicPlateOptions, ThePiecesCarryTheOptions) {
 TEST(CyclicPlateOptions, EveryMetricHasItsUnitAndTheDeclarationIsPublished) {
   const auto test = MakeVirtualTest("cyclic_plate");
   ASSERT_NE(test->option_set(), nullptr);
-  const std::set<std::string> with_units = {"m", "N", "Pa", "s", "1", ""};
+  const std::set<std::string> with_units = {"m", "N", "Pa", "s", "1", "", "m/cycle"};
   std::set<std::string> names;
   for (const MetricInfo& m : test->MetricInfos()) {
     names.insert(m.name);
