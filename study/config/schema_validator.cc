@@ -32,6 +32,13 @@ const std::set<std::string> kTypeNames = {"null",   "boolean", "object", "array"
 // A $ref chain longer than this is a loop that consumes no instance ({"$ref": "#"} in itself).
 constexpr int kMaxRefDepth = 64;
 
+// A virtual test's parameters schema beside the study schema (configs/schema/tests/): for
+// editors; the test checks its parameters itself (schema_validator.h).
+bool IsTestParametersRef(const std::string& ref) {
+  static const std::regex kTestSchema("tests/[a-z_]+\\.schema\\.json");
+  return std::regex_match(ref, kTestSchema);
+}
+
 bool IsInteger(const json& value) {
   if (value.is_number_integer()) return true;  // signed and unsigned
   if (!value.is_number_float()) return false;
@@ -212,6 +219,7 @@ void SchemaValidator::CheckSchema(const json& schema, const std::string& where) 
       }
     } else if (key == "$ref") {
       if (!value.is_string()) BadSchema(at, "must be a string");
+      if (IsTestParametersRef(value.get<std::string>())) continue;
       try {
         Resolve(value.get<std::string>());
       } catch (const std::exception& error) {
@@ -263,7 +271,8 @@ void SchemaValidator::Check(const json& schema, const json& instance, const std:
     return;
   }
 
-  if (const auto ref = schema.find("$ref"); ref != schema.end()) {
+  if (const auto ref = schema.find("$ref"); ref != schema.end() &&
+                                             !IsTestParametersRef(ref->get<std::string>())) {
     if (ref_depth >= kMaxRefDepth) {
       AddIssue(found, pointer, &instance, "schema $ref chain too deep (a loop in the schema)",
                false);

@@ -13,6 +13,10 @@
 // items (one schema for every element), minItems, maxItems, properties, required,
 // additionalProperties (false or a schema), allOf, anyOf, oneOf, not, if/then/else, $ref to a
 // fragment of the same document ("#/$defs/name", "#/definitions/name", "#"), boolean schemas.
+// One kind of $ref outside the document is allowed and not followed: "tests/NAME.schema.json",
+// a virtual test's parameters schema (configs/schema/tests/), which editors read and which the
+// test itself checks with the same rules (its option declaration; `interlock check`); it
+// validates every value here.
 // Containers $defs and definitions; annotations $schema, $comment, title, description,
 // default, examples are ignored; $id only at the root. Any other keyword makes the
 // constructor throw, so that a schema never silently skips a check it appears to make.

@@ -43,4 +43,25 @@ TEST(ExampleConfigs, OptimizeExampleValues) {
 }
 
 }  // namespace
+// The study schema sends an editor to each test's parameters schema: every test name it allows
+// has a branch whose file is shipped in configs/schema/tests/ (written by interlock describe).
+TEST(ExampleConfigs, TheStudySchemaReferencesEveryTestsParametersSchema) {
+  const nlohmann::json schema = nlohmann::json::parse(StudySchemaText());
+  const nlohmann::json& test = schema.at("$defs").at("test");
+  std::set<std::string> referenced;
+  for (const nlohmann::json& branch : test.at("allOf")) {
+    const std::string name = branch.at("if").at("properties").at("name").at("const");
+    const std::string ref =
+        branch.at("then").at("properties").at("parameters").at("$ref").get<std::string>();
+    EXPECT_EQ(ref, "tests/" + name + ".schema.json");
+    EXPECT_TRUE(std::filesystem::exists(std::string(INTERLOCK_SOURCE_DIR) + "/configs/schema/" +
+                                        ref))
+        << ref;
+    referenced.insert(name);
+  }
+  for (const nlohmann::json& name : test.at("properties").at("name").at("enum")) {
+    EXPECT_TRUE(referenced.count(name.get<std::string>())) << name;
+  }
+}
+
 }  // namespace interlock

@@ -264,5 +264,14 @@ TEST(SchemaValidator, RefLoopIsReportedNotInfinite) {
   EXPECT_FALSE(Issues(loop, 1).empty());
 }
 
+// A virtual test's parameters schema (configs/schema/tests/) is referenced for editors and not
+// followed: the test checks its parameters itself. Any other outside reference is refused.
+TEST(SchemaValidator, ATestParametersSchemaIsReferencedNotFollowed) {
+  const json schema = {{"properties", {{"p", {{"$ref", "tests/cyclic_plate.schema.json"}}}}}};
+  EXPECT_TRUE(Issues(schema, {{"p", {{"anything", -1}}}}).empty());
+  EXPECT_THROW(SchemaValidator(json{{"$ref", "other.schema.json"}}), std::invalid_argument);
+  EXPECT_THROW(SchemaValidator(json{{"$ref", "tests/../x.schema.json"}}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace interlock
