@@ -15,5 +15,7 @@ add_library(interlock_reports
   plots/specimen_render.cc
 )
 target_include_directories(interlock_reports PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(interlock_reports PUBLIC interlock_store interlock_config interlock_lab_metrics fmt::fmt
+# interlock_study: the registry makes the study's test by name for its metrics' units.
+target_link_libraries(interlock_reports PUBLIC interlock_store interlock_config interlock_lab_metrics
+                      interlock_study fmt::fmt
                       PRIVATE Eigen3::Eigen PkgConfig::CAIRO)

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <set>
 #include <vector>
 
 namespace interlock::report_stats {
@@ -23,6 +24,41 @@ Stat Of(const EvaluationRecord& e, const std::string& metric) {
   for (double x : v) ss += (x - s.mean) * (x - s.mean);
   s.std_error = s.n > 1 ? std::sqrt(ss / (s.n - 1)) / std::sqrt(static_cast<double>(s.n)) : 0.0;
   return s;
+}
+
+std::vector<std::string> MetricNames(const ResultStore& store) {
+  std::set<std::string> names;
+  for (const EvaluationRecord& e : store.evaluations()) {
+    for (const ReplicateResult& r : e.replicates) {
+      for (const auto& [name, value] : r.metrics) names.insert(name);
+    }
+  }
+  return {names.begin(), names.end()};
+}
+
+std::string MetricColumn(const std::string& metric, const std::string& unit) {
+  if (unit.empty() || unit == "1") return metric;
+  std::string suffix;
+  for (std::size_t i = 0; i < unit.size(); ++i) {
+    if (unit[i] == '/') {
+      suffix += "_per_";
+    } else if (unit.compare(i, 2, "\xc2\xb7") == 0 || unit[i] == ' ' || unit[i] == '*') {
+      if (unit[i] != ' ' && unit[i] != '*') ++i;  // the middle dot is two bytes of UTF-8
+      suffix += '_';
+    } else if (unit[i] != '^') {
+      suffix += unit[i];
+    }
+  }
+  return metric + "_" + suffix;
+}
+
+std::string UniqueColumn(const std::string& name, const std::string& kind,
+                         std::set<std::string>& used) {
+  std::string column = name;
+  if (used.count(column)) column += "_" + kind;
+  while (used.count(column)) column += "_";
+  used.insert(column);
+  return column;
 }
 
 std::string Mm(const Stat& s) {

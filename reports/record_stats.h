@@ -4,7 +4,9 @@
 #pragma once
 
 #include <cmath>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "study/config/study_spec.h"
 #include "study/store/evaluation_record.h"
@@ -20,6 +22,20 @@ struct Stat {
 
 // Over the replicates that succeeded and reported a finite value.
 Stat Of(const EvaluationRecord& e, const std::string& metric);
+
+// Every metric name any replicate of the store reported, in name order.
+std::vector<std::string> MetricNames(const ResultStore& store);
+
+// A metric's CSV column name: the name with its unit appended ("rut" in "m" -> "rut_m",
+// "plate_pressure" in "Pa" -> "plate_pressure_Pa", "rut_slope_late" in "m/cycle" ->
+// "rut_slope_late_m_per_cycle", "N·m^2" -> "_N_m2"); the bare name for a ratio (unit "1") or
+// a metric without a unit ("").
+std::string MetricColumn(const std::string& metric, const std::string& unit);
+
+// `name` made unique among `used` (and added to it): unchanged when free, else with "_" + `kind`
+// appended ("objective" of a metric -> "objective_metric"), then "_" until free.
+std::string UniqueColumn(const std::string& name, const std::string& kind,
+                         std::set<std::string>& used);
 
 // "14.2 ± 0.4" (metres shown in millimetres), "-" when missing.
 std::string Mm(const Stat& s);

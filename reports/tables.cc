@@ -6,13 +6,17 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numeric>
+#include <set>
 
 #include "reports/cyclic_table.h"
 #include "reports/fidelity_check.h"
 #include "reports/html_report.h"
 #include "reports/optimization_report.h"
+#include "reports/record_stats.h"
 #include "reports/study_plots.h"
+#include "study/protocols/registry.h"  // the test's metric units (MetricInfos)
 
 namespace interlock {
 namespace {
@@ -67,38 +71,94 @@ std::vector<std::string> VariableNames(const ResultStore& store, const StudySpec
   return names;
 }
 
-void WriteEvaluationsCsv(const ResultStore& store, const std::vector<std::string>& names,
-                         const std::string& directory, ReportFiles& result) {
+// A number in full precision (the shortest text that reads back to the same double); an empty
+// field for NaN (a metric an evaluation did not report, the objective of a failed one), which
+// pandas and spreadsheets read as missing.
+std::string CsvNumber(double value) {
+  return std::isnan(value) ? std::string() : fmt::format("{}", value);
+}
+
+// The metric columns of the CSV tables: every metric any replicate reported (name order), each
+// with its unit in its column name (report_stats::MetricColumn) from the test's MetricInfos();
+// bare names where the study's test is unknown.
+struct MetricColumns {
+  std::vector<std::string> metrics;
+  std::vector<std::string> columns;
+};
+
+MetricColumns MetricColumnsOf(const ResultStore& store, const StudySpec* spec,
+                              std::set<std::string> used) {
+  std::map<std::string, std::string> units;
+  if (spec) {
+    if (const auto test = MakeVirtualTest(spec->test.name)) {
+      for (const MetricInfo& info : test->MetricInfos()) units[info.name] = info.unit;
+    }
+  }
+  MetricColumns result;
+  result.metrics = report_stats::MetricNames(store);
+  for (const std::string& metric : result.metrics) {
+    const auto unit = units.find(metric);
+    result.columns.push_back(report_stats::UniqueColumn(
+        report_stats::MetricColumn(metric, unit == units.end() ? "" : unit->second), "metric",
+        used));
+  }
+  return result;
+}
+
+void WriteEvaluationsCsv(const ResultStore& store, const StudySpec* spec,
+                         const std::vector<std::string>& names, const std::string& directory,
+                         ReportFiles& result) {
   const auto& evaluations = store.evaluations();
   const std::size_t dims = names.size();
+  std::set<std::string> used = {"index", "phase", "objective", "std_dev", "std_error",
+                                "replicates", "status", "wall_seconds", "message"};
+  std::vector<std::string> variable_columns;
+  for (const auto& n : names) variable_columns.push_back(report_stats::UniqueColumn(n, "variable", used));
+  const MetricColumns metrics = MetricColumnsOf(store, spec, used);
   File csv(directory + "/evaluations.csv", result);
   csv.Print("index,phase");
-  for (const auto& n : names) csv.Print(",{}", CsvField(n));
-  csv.Print(",objective,std_dev,std_error,replicates,status,wall_seconds,message\n");
+  for (const auto& n : variable_columns) csv.Print(",{}", CsvField(n));
+  csv.Print(",objective,std_dev,std_error,replicates,status,wall_seconds,message");
+  for (const auto& c : metrics.columns) csv.Print(",{}", CsvField(c));
+  csv.Print("\n");
   for (const auto& e : evaluations) {
     csv.Print("{},{}", e.index, CsvField(e.phase));
     for (std::size_t i = 0; i < dims; ++i) {
       if (i < e.labels.size() && !e.labels[i].empty()) {
         csv.Print(",{}", CsvField(e.labels[i]));
       } else {
-        csv.Print(",{}", i < e.point.size() ? fmt::format("{:.17g}", e.point[i]) : "");
+        csv.Print(",{}", i < e.point.size() ? CsvNumber(e.point[i]) : "");
       }
     }
-    csv.Print(",{:.17g},{:.17g},{:.17g},{},{},{:.6f},{}\n", e.objective, e.std_dev, e.std_error,
-              e.replicates.size(), StatusName(e.status), e.wall_seconds, CsvField(e.message));
+    csv.Print(",{},{},{},{},{},{},{}", CsvNumber(e.objective), CsvNumber(e.std_dev),
+              CsvNumber(e.std_error), e.replicates.size(), StatusName(e.status),
+              CsvNumber(e.wall_seconds), CsvField(e.message));
+    // The mean over the replicates that succeeded and reported it (report_stats::Of).
+    for (const auto& m : metrics.metrics) csv.Print(",{}", CsvNumber(report_stats::Of(e, m).mean));
+    csv.Print("\n");
   }
 }
 
-void WriteReplicatesCsv(const ResultStore& store, const std::string& directory,
-                        ReportFiles& result) {
+void WriteReplicatesCsv(const ResultStore& store, const StudySpec* spec,
+                        const std::string& directory, ReportFiles& result) {
   const auto& evaluations = store.evaluations();
+  const MetricColumns metrics = MetricColumnsOf(
+      store, spec,
+      {"evaluation", "replicate", "seed", "value", "status", "wall_seconds", "message"});
   File csv(directory + "/replicates.csv", result);
-  csv.Print("evaluation,replicate,seed,value,status,wall_seconds,message\n");
+  csv.Print("evaluation,replicate,seed,value,status,wall_seconds,message");
+  for (const auto& c : metrics.columns) csv.Print(",{}", CsvField(c));
+  csv.Print("\n");
   for (const auto& e : evaluations) {
     for (std::size_t r = 0; r < e.replicates.size(); ++r) {
       const auto& rep = e.replicates[r];
-      csv.Print("{},{},{},{:.17g},{},{:.6f},{}\n", e.index, r, rep.seed, rep.value,
-                StatusName(rep.status), rep.wall_seconds, CsvField(rep.message));
+      csv.Print("{},{},{},{},{},{},{}", e.index, r, rep.seed, CsvNumber(rep.value),
+                StatusName(rep.status), CsvNumber(rep.wall_seconds), CsvField(rep.message));
+      for (const auto& m : metrics.metrics) {
+        const auto it = rep.metrics.find(m);
+        csv.Print(",{}", it == rep.metrics.end() ? "" : CsvNumber(it->second));
+      }
+      csv.Print("\n");
     }
   }
 }
@@ -212,8 +272,8 @@ ReportFiles WriteReportTables(const ResultStore& store, const StudySpec* spec,
   std::filesystem::create_directories(directory, ec);
   if (ec) throw StoreError("cannot create report directory '" + directory + "': " + ec.message());
   const std::vector<std::string> names = VariableNames(store, spec);
-  WriteEvaluationsCsv(store, names, directory, result);
-  WriteReplicatesCsv(store, directory, result);
+  WriteEvaluationsCsv(store, spec, names, directory, result);
+  WriteReplicatesCsv(store, spec, directory, result);
   const bool maximize = spec && spec->objective &&
                         spec->objective->sense == ObjectiveSense::kMaximize;
   WriteRankedEvaluations(store, names, maximize, directory, result);

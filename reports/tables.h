@@ -1,8 +1,10 @@
 // Report tables of a study, from its result store (DESIGN.md: reports/ reads only the store;
 // the study's structure comes parsed by the caller, the options each evaluation ran with from
-// its record): DIR/report/evaluations.csv (every evaluation, one row each), evaluations.md (ranked),
-// replicates.csv (every replicate's seed, value and status) and summary.md (the study, the best
-// point, calibration target vs achieved, how the search ended).
+// its record): DIR/report/evaluations.csv (every evaluation, one row each: every design variable
+// by name, the objective, status, replicate count and the mean of every metric over the
+// replicates that succeeded), evaluations.md (ranked), replicates.csv (every replicate's seed,
+// value, status, message and metrics) and summary.md (the study, the best point, calibration
+// target vs achieved, how the search ended). The CSV columns are in docs/results-layout.md.
 #pragma once
 
 #include <string>

@@ -30,6 +30,9 @@
 //                        absent when empty)
 //   /table               one column per summary field over all evaluations (index, phase,
 //                        objective, std_dev, std_error, status, wall_seconds)
+//   /summary             the same plus each design variable by name and each metric's mean
+//                        over the replicates that succeeded, one column each (absent in older
+//                        stores; docs/results-layout.md)
 //   /best                attributes and point/labels datasets of the best evaluation (absent
 //                        while there is none)
 //   bytes 0-511          an HDF5 user block (skipped by HDF5 tools) sealing the file's length

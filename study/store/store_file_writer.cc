@@ -2,11 +2,15 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <set>
+
+#include <nlohmann/json.hpp>
 
 #include "study/store/file_io.h"
 #include "study/store/hdf5_util.h"
@@ -141,6 +145,135 @@ void WriteTable(hid_t file, const StoreContents& contents) {
   WriteDataset(table.get(), "wall_seconds", wall_seconds);
 }
 
+// The design variables' names: /design/variables/K/name of the stored config, else xK (a
+// config that does not parse, or a store written without one).
+std::vector<std::string> VariableNames(const StoreContents& contents) {
+  std::size_t dims = 0;
+  for (const EvaluationRecord& record : contents.evaluations) {
+    dims = std::max(dims, record.point.size());
+  }
+  std::vector<std::string> names;
+  nlohmann::json variables;
+  try {
+    variables = nlohmann::json::parse(contents.config_text).at("design").at("variables");
+  } catch (const nlohmann::json::exception&) {
+    // No usable design: the names below are the positional ones.
+  }
+  for (std::size_t i = 0; i < dims; ++i) {
+    const bool named = variables.is_array() && i < variables.size() &&
+                       variables[i].is_object() && variables[i].contains("name") &&
+                       variables[i]["name"].is_string();
+    names.push_back(named ? variables[i]["name"].get<std::string>() : "x" + std::to_string(i));
+  }
+  return names;
+}
+
+// The mean of `metric` over the replicates that succeeded and reported a finite value; NaN
+// when none did (the same as the reports' report_stats::Of).
+double MetricMean(const EvaluationRecord& record, const std::string& metric) {
+  double sum = 0.0;
+  int n = 0;
+  for (const ReplicateResult& replicate : record.replicates) {
+    if (replicate.status != EvaluationStatus::kOk) continue;
+    const auto it = replicate.metrics.find(metric);
+    if (it == replicate.metrics.end() || !std::isfinite(it->second)) continue;
+    sum += it->second;
+    ++n;
+  }
+  return n > 0 ? sum / n : std::nan("");
+}
+
+// A link name for a /summary column: `name` when HDF5 can hold it and it is free, else with
+// '/' made '_' (or "column" for an empty or "." name), then "_" + `kind`, then "_" until free.
+std::string SummaryLinkName(const std::string& name, const std::string& kind,
+                            std::set<std::string>& used) {
+  std::string link = name;
+  for (char& c : link) {
+    if (c == '/' || c == '\0') c = '_';
+  }
+  if (link.empty() || link == ".") link = "column";
+  if (used.count(link)) link += "_" + kind;
+  while (used.count(link)) link += "_";
+  used.insert(link);
+  return link;
+}
+
+// Marks a /summary column with what it is: attribute kind ("evaluation", "variable" or
+// "metric") and name (the exact variable or metric name).
+void MarkColumn(hid_t summary, const std::string& link, const std::string& kind,
+                const std::string& name) {
+  Hid dataset(Check(H5Dopen2(summary, link.c_str(), H5P_DEFAULT), "open summary/" + link),
+              H5Dclose);
+  WriteAttribute(dataset.get(), "kind", kind);
+  WriteAttribute(dataset.get(), "name", name);
+}
+
+// One 1-d column per field, row i = evaluation i, made from the records alone, so that one
+// loop gives a pandas DataFrame (docs/results-layout.md): index, phase, each design variable by
+// its name (a categorical one's choice as text), objective, std_dev, std_error, replicates,
+// status, wall_seconds, and each metric's mean over the replicates that succeeded (NaN where
+// an evaluation has none). Creation order is tracked, so the columns come back in this order.
+void WriteSummaryTable(hid_t file, const StoreContents& contents) {
+  const std::vector<EvaluationRecord>& records = contents.evaluations;
+  Hid summary = CreateGroup(file, "summary", true);
+  std::set<std::string> used = {"index", "phase", "objective", "std_dev", "std_error",
+                                "replicates", "status", "wall_seconds"};
+  std::vector<std::int64_t> index, status, replicates;
+  std::vector<double> objective, std_dev, std_error, wall_seconds;
+  std::vector<std::string> phase;
+  std::set<std::string> metric_names;
+  for (const EvaluationRecord& record : records) {
+    index.push_back(record.index);
+    phase.push_back(record.phase);
+    objective.push_back(record.objective);
+    std_dev.push_back(record.std_dev);
+    std_error.push_back(record.std_error);
+    replicates.push_back(static_cast<std::int64_t>(record.replicates.size()));
+    status.push_back(static_cast<std::int64_t>(record.status));
+    wall_seconds.push_back(record.wall_seconds);
+    for (const ReplicateResult& replicate : record.replicates) {
+      for (const auto& [name, value] : replicate.metrics) metric_names.insert(name);
+    }
+  }
+  WriteDataset(summary.get(), "index", index);
+  WriteDataset(summary.get(), "phase", phase);
+  const std::vector<std::string> variables = VariableNames(contents);
+  for (std::size_t i = 0; i < variables.size(); ++i) {
+    bool categorical = false;
+    std::vector<double> values;
+    std::vector<std::string> labels;
+    for (const EvaluationRecord& record : records) {
+      values.push_back(i < record.point.size() ? record.point[i] : std::nan(""));
+      labels.push_back(i < record.labels.size() ? record.labels[i] : "");
+      categorical = categorical || !labels.back().empty();
+    }
+    const std::string link = SummaryLinkName(variables[i], "variable", used);
+    if (categorical) {
+      WriteDataset(summary.get(), link, labels);
+    } else {
+      WriteDataset(summary.get(), link, values);
+    }
+    MarkColumn(summary.get(), link, "variable", variables[i]);
+  }
+  WriteDataset(summary.get(), "objective", objective);
+  WriteDataset(summary.get(), "std_dev", std_dev);
+  WriteDataset(summary.get(), "std_error", std_error);
+  WriteDataset(summary.get(), "replicates", replicates);
+  WriteDataset(summary.get(), "status", status);
+  WriteDataset(summary.get(), "wall_seconds", wall_seconds);
+  for (const char* field : {"index", "phase", "objective", "std_dev", "std_error", "replicates",
+                            "status", "wall_seconds"}) {
+    MarkColumn(summary.get(), field, "evaluation", field);
+  }
+  for (const std::string& metric : metric_names) {
+    std::vector<double> means;
+    for (const EvaluationRecord& record : records) means.push_back(MetricMean(record, metric));
+    const std::string link = SummaryLinkName(metric, "metric", used);
+    WriteDataset(summary.get(), link, means);
+    MarkColumn(summary.get(), link, "metric", metric);
+  }
+}
+
 void WriteContents(hid_t file, const StoreContents& contents) {
   WriteAttribute(file, "format", std::string(kStoreFormat));
   WriteAttribute(file, "format_version", kStoreFormatVersion);
@@ -161,6 +294,7 @@ void WriteContents(hid_t file, const StoreContents& contents) {
     WriteEvaluation(evaluations.get(), record);
   }
   WriteTable(file, contents);
+  WriteSummaryTable(file, contents);
   if (contents.best_index >= 0 &&
       contents.best_index < static_cast<std::int64_t>(contents.evaluations.size())) {
     Hid best = CreateGroup(file, "best");

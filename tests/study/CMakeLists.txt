@@ -21,8 +21,11 @@ gtest_discover_tests(config_tests DISCOVERY_TIMEOUT 60)
 
 # store_tests: the result store (study/store/).
 add_executable(store_tests store/result_store_test.cc store/record_codec_test.cc
-               store/evaluation_cache_test.cc)
+               store/evaluation_cache_test.cc store/summary_table_test.cc)
 target_link_libraries(store_tests PRIVATE interlock_store GTest::gtest_main)
+# Stores written by earlier layouts (store/data/*/README.md says which), read by the tests.
+target_compile_definitions(store_tests PRIVATE
+                           INTERLOCK_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/store/data")
 gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)
 
 # Every shipped config, studies and suites alike, passes `interlock check`: the schema, the
