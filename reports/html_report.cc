@@ -59,19 +59,32 @@ std::vector<std::string> CsvFields(const std::string& line) {
   return fields;
 }
 
-std::string CsvTable(const std::string& csv_text, std::size_t max_rows) {
+// The first max_rows rows and max_columns columns of a CSV file as an HTML table, in a box that
+// scrolls sideways rather than widening the page; the CSV keeps every column (a cyclic study's
+// evaluations.csv has one per metric, some sixty).
+std::string CsvTable(const std::string& csv_text, std::size_t max_rows,
+                     std::size_t max_columns = 14) {
   std::istringstream in(csv_text);
-  std::string line, html = "<table>\n";
-  std::size_t row = 0;
+  std::string line, html = "<div class=\"table-wrap\"><table>\n";
+  std::size_t row = 0, hidden_columns = 0;
   while (std::getline(in, line) && row <= max_rows) {
     const char* cell = row == 0 ? "th" : "td";
+    const std::vector<std::string> fields = CsvFields(line);
     html += "<tr>";
-    for (const std::string& f : CsvFields(line)) html += fmt::format("<{0}>{1}</{0}>", cell, Escape(f));
+    for (std::size_t c = 0; c < fields.size() && c < max_columns; ++c) {
+      html += fmt::format("<{0}>{1}</{0}>", cell, Escape(fields[c]));
+    }
+    if (row == 0 && fields.size() > max_columns) hidden_columns = fields.size() - max_columns;
     html += "</tr>\n";
     ++row;
   }
   if (std::getline(in, line)) html += "<tr><td>… more rows in the CSV file</td></tr>\n";
-  return html + "</table>\n";
+  html += "</table></div>\n";
+  if (hidden_columns > 0) {
+    html += fmt::format("<p>{} more columns (every metric, with its unit) in the CSV file.</p>\n",
+                        hidden_columns);
+  }
+  return html;
 }
 
 constexpr const char* kStyle = R"(
@@ -79,6 +92,7 @@ body { font-family: sans-serif; max-width: 1100px; margin: 2em auto; color: #222
 h1 { font-size: 1.6em; } h2 { font-size: 1.25em; border-bottom: 1px solid #ccc; }
 pre { background: #f6f6f6; padding: 0.8em; overflow-x: auto; font-size: 0.85em; }
 table { border-collapse: collapse; font-size: 0.8em; margin: 0.5em 0; }
+.table-wrap { overflow-x: auto; max-width: 100%; }
 td, th { border: 1px solid #ccc; padding: 2px 6px; text-align: left; }
 figure { margin: 1em 0; } figcaption { font-size: 0.85em; color: #555; }
 img { max-width: 100%; border: 1px solid #eee; }
