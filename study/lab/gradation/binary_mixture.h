@@ -15,7 +15,7 @@
 //
 // Counts here: solid volume = layer volume × (1 − porosity); the mass fractions are volume
 // fractions (one density); each size's count is its volume over one sphere's, rounded. What the
-// thesis's counts imply about its box and porosity is worked out in tests/gradation/
+// thesis's counts imply about its box and porosity is worked out in tests/study/lab/gradation/
 // binary_mixture_test.cc (ThesisCounts*): a 250 mm layer in a 0.35 m × 0.35 m periodic box at
 // porosity 0.408 holds the BM70 counts; the BM50 counts are, to 0.2 %, those of the same
 // volume filled with a Dmax = 36 mm (0.6 × rib) mixture, not of the 30/14.3 mm spheres.

@@ -293,7 +293,7 @@ TestOutcome CompressionTest::RunWith(const CompressionOptions& o, std::uint64_t 
     bulge.x.push_back(moved);
     bulge.y.push_back(out_of_plane);
     if (out_of_plane > length) {
-      // Validity (compression_test.h): an inextensible arch of the whole shortening rises
+      // Validity (compression.h): an inextensible arch of the whole shortening rises
       // √(4·L·ΔL)/π, 0.14 L at 5% strain; a sphere a patch length out of plane blew up.
       RunValidity validity;
       validity.Require(false, fmt::format("a sphere is {:.3g} m out of plane after a shortening "

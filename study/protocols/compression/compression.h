@@ -19,7 +19,7 @@
 // push, under which inertia favours short wavelengths (ribs buckling between junctions) over the
 // global arch; a push of several 10⁵ steps is nearly quasi-static. Beam theory puts the default
 // patch's global (clamped plate) buckling strain, 4π²·D/(L²·C) with D the lattice bending
-// stiffness (flexural_test.h) and C ≈ 1.6e6 N/m its in-plane stiffness, near 10⁻⁴ at λ = 1.14,
+// stiffness (flexural.h) and C ≈ 1.6e6 N/m its in-plane stiffness, near 10⁻⁴ at λ = 1.14,
 // rising as λ² to ~0.045 at λ = 25: the thick-bonded patches barely reach it within 5%.
 //
 // Measured (TX190L 5 × 4, 5% strain, seed 7, one core): push 50,000 steps (15-25 s):

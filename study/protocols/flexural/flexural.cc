@@ -205,7 +205,7 @@ int StageCount(const FlexuralOptions& o, const Strip& strip) {
 }
 
 // Estimated cost. A stage settles in a number of steps set by the strip's modes, not by the
-// bond stiffness (flexural_test.h): measured 8.2e5 steps for the 3 default stages (λ = 1.14)
+// bond stiffness (flexural.h): measured 8.2e5 steps for the 3 default stages (λ = 1.14)
 // and 4.8e5 at λ = 5, so 2.7e5 per stage, capped by max_steps_per_stage. Seconds per
 // sphere-step: the λ = 1.14 default run, 8.2e5 steps of 1,537 spheres in 200 s on one shared
 // core of the build machine, 1.6e-7 s.

@@ -63,7 +63,7 @@ std::int64_t PullSteps(const RibTensileOptions& o, double dt) {
       std::ceil(*o.max_strain * *o.gauge_length / (2.0 * o.pull_velocity * dt)));
 }
 
-// Validity (rib_tensile_test.h): the largest speed of a free sphere before the stiffness strain,
+// Validity (rib_tensile.h): the largest speed of a free sphere before the stiffness strain,
 // in units of the grip speed (a quasi-static pull moves none faster than the grips: measured at
 // the first sample, the start-up, 0.98 of it for the default pull and below it for pulls of 0.5
 // to 10 m/s).
@@ -232,7 +232,7 @@ TestOutcome RibTensileTest::RunWith(const RibTensileOptions& o, std::uint64_t) c
     // Grips move exactly at their velocity: extension = 2 · one end's displacement.
     const double extension = 2.0 * o.pull_velocity * world.time();
     if (std::isnan(force_at_target)) {
-      // Validity up to the stiffness strain (rib_tensile_test.h): a bond broken before it, or a
+      // Validity up to the stiffness strain (rib_tensile.h): a bond broken before it, or a
       // sphere flying about, leaves nothing to measure; the run stops here.
       RunValidity validity;
       validity.Require(extension >= target_extension || world.BrokenBondCount() == 0,

@@ -101,7 +101,7 @@ TEST(FlexuralTest, RigidityGrowsWithTheRadiusMultiplier) {
 
 TEST(FlexuralTest, MassScalingChangesNeitherTheAnswerNorTheStepCount) {
   // Density scaling multiplies every inertia alike: the settling run is the same run in a
-  // stretched time (flexural_test.h, "Settling").
+  // stretched time (flexural.h, "Settling").
   const json base = {{"hexagons", 1}, {"edge_steps", 1}, {"edge_step", 1.0}};
   json scaled = base;
   scaled["mass_scale"] = 100.0;
@@ -170,7 +170,7 @@ TEST(CompressionTest, FastPushBucklesTheThinBondsAndNotTheThickOnes) {
   // What this engine shows at a fast push (20,000 steps for 5% on a 3 × 2 patch): with λ = 1.14
   // the ribs buckle out of plane (ripples, not one arch); with λ = 25 the bonds are ~500 times
   // stiffer in bending and the patch is still flat when the push ends. The thesis (Figure
-  // 4.23) saw the opposite trend in PFC; see compression_test.h.
+  // 4.23) saw the opposite trend in PFC; see compression.h.
   const json base = {{"nx", 3}, {"ny", 2}, {"push_steps", 20000}};
   json thick = base;
   thick["radius_multiplier"] = 25;

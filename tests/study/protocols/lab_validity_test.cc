@@ -1,4 +1,4 @@
-// The geogrid lab tests' own validity checks and estimates (flexural_test.h, compression_test.h):
+// The geogrid lab tests' own validity checks and estimates (flexural.h, compression.h):
 // a strip whose bonds broke is a failed run with the reason, a time step too close to the
 // critical one is refused at check time, and each test estimates its cost before running.
 #include <gtest/gtest.h>

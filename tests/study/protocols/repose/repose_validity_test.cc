@@ -1,4 +1,4 @@
-// The angle-of-repose test's validity and its cost estimate (repose_test.h): a small real pour
+// The angle-of-repose test's validity and its cost estimate (repose.h): a small real pour
 // for the energy balance, the rest without running.
 #include <gtest/gtest.h>
 

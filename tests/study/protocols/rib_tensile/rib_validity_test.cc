@@ -1,4 +1,4 @@
-// The rib tensile test's own validity checks (rib_tensile_test.h) and its estimates, run for real:
+// The rib tensile test's own validity checks (rib_tensile.h) and its estimates, run for real:
 // a bond stiffness so high that the rib breaks before the stiffness strain is a failed run with
 // the reason, found at once, and `check` sees how long a run would take before it starts.
 #include <gtest/gtest.h>
