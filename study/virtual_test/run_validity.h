@@ -19,7 +19,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "study/virtual_test/parameter_reader.h"
 #include "study/virtual_test/interface.h"
 
 namespace interlock {
@@ -32,20 +31,13 @@ namespace interlock {
 // trusted: refused at check time.
 inline constexpr double kMaxTimeStepFraction = 0.9;
 
-// Reads a time-step fraction `key` in (0, 1] (`allow_zero`: 0 = "another default", as the cyclic
-// loading's) and adds an issue naming the key when it exceeds kMaxTimeStepFraction.
+// Why a time-step fraction above kMaxTimeStepFraction is refused.
 inline std::string TimeStepFractionRule() {
   return "must be at most " + nlohmann::json(kMaxTimeStepFraction).dump() +
          ": closer to the critical time step the integration is near its stability limit "
          "and the results are not trusted (use a smaller fraction)";
 }
-inline double ReadTimeStepFraction(ParameterReader& r, const std::string& key, double fallback,
-                                   bool allow_zero = false) {
-  const double x = allow_zero ? r.Number(key, fallback, 0.0, 1.0) : r.Positive(key, fallback, 1.0);
-  if (x > kMaxTimeStepFraction) r.Issue(key, nlohmann::json(x).dump(), TimeStepFractionRule());
-  return x;
-}
-// The same rule for typed options (an OptionSet Rule): `pointer` names the option.
+// The rule for a declared option (an OptionSet Rule): `pointer` names the option.
 inline void CheckTimeStepFraction(double x, const std::string& pointer,
                                   std::vector<ConfigIssue>* issues) {
   if (x > kMaxTimeStepFraction) {

@@ -95,20 +95,4 @@ void ResolveGeogridOptions(GeogridOptions& o) {
   if (!o.bond_bending_yield_stress) o.bond_bending_yield_stress = s.bond.tensile_strength;
 }
 
-GeogridSpecimen ReadGeogridSpecimen(ParameterReader& r) {
-  const nlohmann::json& p = r.parameters();
-  nlohmann::json mine = nlohmann::json::object();
-  for (const OptionInfo& info : GeogridOptionSet().infos()) {
-    r.Allow(info.name);
-    if (p.is_object() && p.contains(info.name)) mine[info.name] = p.at(info.name);
-  }
-  GeogridOptions o;
-  GeogridOptionSet().Read(mine, r.pointer(), &o, r.issues());
-  try {
-    return MakeGeogridSpecimen(o);
-  } catch (const InputError&) {  // reported by the declaration's rule
-    return MakeGeogridSpecimen(GeogridOptionSet().Defaults());
-  }
-}
-
 }  // namespace interlock

@@ -15,7 +15,6 @@
 #include "study/lab/geogrid/micromechanics.h"
 #include "study/lab/geogrid/product_table.h"
 #include "study/virtual_test/option_set.h"
-#include "study/virtual_test/parameter_reader.h"
 
 namespace interlock {
 
@@ -53,10 +52,5 @@ GeogridSpecimen MakeGeogridSpecimen(const GeogridOptions& options);
 // than 1 it would be refused) and so does n (giving n also shrinks the spheres to fit); the
 // metrics report both.
 void ResolveGeogridOptions(GeogridOptions& options);
-
-// The earlier reader, for a test not yet on typed options: reads the geogrid keys of the
-// reader's parameters through GeogridOptionSet() (marking them known) and builds the specimen;
-// always returns a usable specimen (the defaults where the input is bad; issues collected).
-GeogridSpecimen ReadGeogridSpecimen(ParameterReader& reader);
 
 }  // namespace interlock
