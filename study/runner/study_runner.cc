@@ -445,10 +445,13 @@ struct EvaluationTally {
   }
 };
 
-// The best distinct screened designs that ran, met every constraint and succeeded, best first.
+// The best distinct screened designs that ran, met every constraint and succeeded, best first:
+// by their observed means, or, for gp_ei, in `model_ranking`'s order (the surrogate's posterior
+// mean: among noisy draws the lowest observed means are mostly the luckiest).
 std::vector<std::vector<double>> ConfirmationCandidates(
     const StudySpec& spec, const ResultStore& store, const Evaluator& screening,
-    const std::function<bool(const EvaluationRecord&)>& feasible) {
+    const std::function<bool(const EvaluationRecord&)>& feasible,
+    const std::vector<std::int64_t>& model_ranking) {
   std::vector<const EvaluationRecord*> ranked;
   std::set<std::vector<double>> seen_points;
   for (const EvaluationRecord& r : store.evaluations()) {
@@ -459,6 +462,13 @@ std::vector<std::vector<double>> ConfirmationCandidates(
                    [&](const EvaluationRecord* a, const EvaluationRecord* b) {
                      return screening.MinimizedValue(*a) < screening.MinimizedValue(*b);
                    });
+  if (!model_ranking.empty()) {
+    ranked.clear();
+    for (std::int64_t i : model_ranking) {
+      const EvaluationRecord& r = store.evaluations().at(static_cast<std::size_t>(i));
+      if (feasible(r)) ranked.push_back(&r);
+    }
+  }
   std::vector<std::vector<double>> points;
   for (std::size_t k = 0; k < ranked.size() && k < static_cast<std::size_t>(spec.confirm.best);
        ++k) {
@@ -474,7 +484,8 @@ void RunConfirmation(const StudySpec& spec, const std::string& metric, bool maxi
                      TaskRunner& runner, ResultStore& store, Progress& progress,
                      const Evaluator& screening,
                      const std::function<bool(const EvaluationRecord&)>& feasible,
-                     EvaluationTally& tally, StudyOutcome& outcome, std::string& best_text) {
+                     EvaluationTally& tally, StudyOutcome& outcome, std::string& best_text,
+                     const std::vector<std::int64_t>& model_ranking) {
   StudySpec confirm_spec = spec;
   confirm_spec.document["test"]["parameters"].merge_patch(spec.confirm.parameters);
   confirm_spec.test.parameters = confirm_spec.document["test"]["parameters"];
@@ -484,7 +495,7 @@ void RunConfirmation(const StudySpec& spec, const std::string& metric, bool maxi
   confirmer.set_progress_offset(tally.used);
   confirmer.set_cache(screening.cache());
   std::vector<std::vector<double>> points =
-      ConfirmationCandidates(spec, store, screening, feasible);
+      ConfirmationCandidates(spec, store, screening, feasible, model_ranking);
   // References are not candidates: they run in the same batch (so that ranks and jobs share
   // the work) but only the confirmed designs compete for the best. A reference at a confirmed
   // design's point shares its record; the report finds references by their point.
@@ -557,6 +568,7 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
   StudyOutcome outcome;
   outcome.metric = metric;
   std::int64_t surrogate_best = -1;  // gp_ei's recommendation, when it ran
+  std::vector<std::int64_t> surrogate_ranked;  // and its designs by posterior mean
   switch (spec.kind) {
     case StudyKind::kSingle:
       evaluator.Evaluate(StartPoint(spec), "single");
@@ -576,6 +588,7 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
         const SurrogateStageResult stage = RunSurrogateStage(spec, evaluator, prerun, *store);
         outcome.termination = stage.termination;
         surrogate_best = stage.best_index;
+        surrogate_ranked = stage.ranked;
       } else {
         RunNloptSearch(spec, metric, evaluator, prerun, constraints, outcome);
       }
@@ -602,7 +615,7 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
   if (spec.kind == StudyKind::kOptimize &&
       (spec.confirm.best > 0 || !spec.confirm.references.empty())) {
     RunConfirmation(spec, metric, maximize, runner, *store, progress, evaluator, feasible, tally,
-                    outcome, best_text);
+                    outcome, best_text, surrogate_ranked);
   }
   store->Finish(NowIso8601());
   if (tally.replicates_from_cache > 0) {

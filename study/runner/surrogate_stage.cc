@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <set>
+#include <utility>
 #include <stdexcept>
 
 #include "study/runner/study_design.h"
@@ -57,13 +60,26 @@ double FailedStandIn(const std::vector<double>& ok_values) {
   return *hi + std::max(0.1 * (*hi - *lo), 1e-9 * (1.0 + std::abs(*hi)));
 }
 
-SurrogateStageResult RunSurrogateStage(const StudySpec& spec, Evaluator& evaluator,
-                                       const PrerunConstraints& prerun, const ResultStore& store) {
+namespace {
+
+// What the optimizer minimizes for a record that ran: the objective, negated for maximization
+// (Evaluator::MinimizedValue's rule, which a replay without an Evaluator must match).
+double MinimizedObjective(const StudySpec& spec, const EvaluationRecord& r) {
+  const bool maximize = spec.kind != StudyKind::kCalibrate && spec.objective &&
+                        spec.objective->sense == ObjectiveSense::kMaximize;
+  return maximize ? -r.objective : r.objective;
+}
+
+}  // namespace
+
+SurrogateReplay DriveSurrogateSearch(const StudySpec& spec, const PrerunConstraints& prerun,
+                                     const ResultStore& store, const SurrogateBatch& evaluate) {
   const opt::DesignSpace space = ToDesignSpace(spec);
   const opt::SurrogateSearchOptions options = ToSurrogateOptions(spec);
   const int initial_points = options.InitialPoints(space.Dimension());
   std::vector<std::vector<double>> points;  // every evaluation, in order
   std::vector<std::int64_t> indices;        // their store records
+  bool complete = true;
   auto record = [&](std::size_t k) -> const EvaluationRecord& {
     return store.evaluations().at(static_cast<std::size_t>(indices[k]));
   };
@@ -76,7 +92,7 @@ SurrogateStageResult RunSurrogateStage(const StudySpec& spec, Evaluator& evaluat
     std::vector<double> values, ok_values;
     for (std::size_t k = 0; k < points.size(); ++k) {
       const bool ok = record(k).status == EvaluationStatus::kOk;
-      values.push_back(ok ? evaluator.MinimizedValue(record(k)) : nan);
+      values.push_back(ok ? MinimizedObjective(spec, record(k)) : nan);
       if (ok) ok_values.push_back(values.back());
     }
     // Before any success only the initial design is handed out, which needs no values.
@@ -93,12 +109,18 @@ SurrogateStageResult RunSurrogateStage(const StudySpec& spec, Evaluator& evaluat
     }
     return false;
   };
+  // Runs a batch; false when `evaluate` stopped short (what it answered is kept).
+  auto run = [&](const std::vector<std::vector<double>>& batch, const std::string& phase) {
+    const std::vector<std::int64_t> batch_indices = evaluate(batch, phase);
+    const std::size_t n = std::min(batch.size(), batch_indices.size());
+    points.insert(points.end(), batch.begin(), batch.begin() + static_cast<std::ptrdiff_t>(n));
+    indices.insert(indices.end(), batch_indices.begin(),
+                   batch_indices.begin() + static_cast<std::ptrdiff_t>(n));
+    return n == batch.size();
+  };
 
-  if (spec.search.initial_design.points > 0) {
-    points = InitialDesign(spec, prerun);
-    indices = evaluator.EvaluateBatch(points, "design");
-  }
-  for (;;) {
+  if (spec.search.initial_design.points > 0) complete = run(InitialDesign(spec, prerun), "design");
+  while (complete) {
     const int told = static_cast<int>(points.size());
     if (told >= initial_points && !any_ok()) {
       throw std::runtime_error(fmt::format(
@@ -109,18 +131,69 @@ SurrogateStageResult RunSurrogateStage(const StudySpec& spec, Evaluator& evaluat
     if (search.done()) break;
     const std::vector<std::vector<double>> batch = search.Ask(options.batch_size);
     if (batch.empty()) break;
-    const std::vector<std::int64_t> batch_indices =
-        evaluator.EvaluateBatch(batch, told < initial_points ? "design" : "search");
-    points.insert(points.end(), batch.begin(), batch.end());
-    indices.insert(indices.end(), batch_indices.begin(), batch_indices.end());
+    complete = run(batch, told < initial_points ? "design" : "search");
   }
+  return {searched(), indices, complete};
+}
 
+SurrogateReplay ReplaySurrogateSearch(const StudySpec& spec, const PrerunConstraints& prerun,
+                                      const ResultStore& store) {
+  // The screening records by point: an evaluation the study ran is found by its point's bits,
+  // as the Evaluator finds it on resume (the replicate seeds are a function of the point).
+  std::map<std::vector<double>, std::int64_t> screened;
+  for (const EvaluationRecord& r : store.evaluations()) {
+    if (!IsConfirmationPhase(r.phase)) screened.emplace(r.point, r.index);
+  }
+  return DriveSurrogateSearch(
+      spec, prerun, store,
+      [&screened](const std::vector<std::vector<double>>& batch, const std::string&) {
+        std::vector<std::int64_t> found;
+        for (const std::vector<double>& x : batch) {
+          const auto it = screened.find(x);
+          if (it == screened.end()) break;
+          found.push_back(it->second);
+        }
+        return found;
+      });
+}
+
+std::vector<std::int64_t> RankByPosteriorMean(const SurrogateReplay& replay,
+                                              const ResultStore& store) {
+  const opt::SurrogateSearch& search = replay.search;
+  if (search.evaluations() == 0) return {};
+  const opt::GaussianProcess model = search.FitModel();
+  std::vector<std::pair<double, std::int64_t>> ranked;  // (posterior mean, store index)
+  std::set<std::int64_t> seen;
+  for (std::size_t k = 0; k < replay.indices.size(); ++k) {
+    const std::int64_t index = replay.indices[k];
+    const EvaluationRecord& r = store.evaluations().at(static_cast<std::size_t>(index));
+    if (r.status != EvaluationStatus::kOk || !seen.insert(index).second) continue;
+    std::vector<double> u = search.space().ToUnit(search.points()[k]);
+    for (double& c : u) c = std::clamp(c, 0.0, 1.0);  // as SurrogateSearch::Tell does
+    ranked.emplace_back(model.Predict(u).mean, index);
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::int64_t> out;
+  for (const auto& [mean, index] : ranked) out.push_back(index);
+  return out;
+}
+
+SurrogateStageResult RunSurrogateStage(const StudySpec& spec, Evaluator& evaluator,
+                                       const PrerunConstraints& prerun, const ResultStore& store) {
+  const SurrogateReplay replay = DriveSurrogateSearch(
+      spec, prerun, store,
+      [&evaluator](const std::vector<std::vector<double>>& batch, const std::string& phase) {
+        return evaluator.EvaluateBatch(batch, phase);
+      });
+  const opt::SurrogateSearch& search = replay.search;
   SurrogateStageResult result;
-  const opt::SurrogateSearch search = searched();
+  result.ranked = RankByPosteriorMean(replay, store);
   const opt::SurrogateRecommendation rec = search.Recommend();
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    if (points[k] == rec.point && record(k).status == EvaluationStatus::kOk) {
-      result.best_index = indices[k];
+  for (std::size_t k = 0; k < replay.indices.size(); ++k) {
+    const EvaluationRecord& r = store.evaluations().at(static_cast<std::size_t>(replay.indices[k]));
+    if (search.points()[k] == rec.point && r.status == EvaluationStatus::kOk) {
+      result.best_index = replay.indices[k];
       break;
     }
   }

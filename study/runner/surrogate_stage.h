@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -46,11 +47,46 @@ void CheckSurrogateConstraints(const StudySpec& spec, const PrerunConstraints& p
 // `ok_values` are the minimized values of the evaluations that succeeded (at least one).
 double FailedStandIn(const std::vector<double>& ok_values);
 
+// Evaluates a batch of points in a phase ("design" or "search") and returns their store
+// indices, in order: the Evaluator's EvaluateBatch while a study runs, a look-up of its records
+// when a report replays it. Fewer indices than points (a prefix) where the rest cannot be had.
+using SurrogateBatch = std::function<std::vector<std::int64_t>(
+    const std::vector<std::vector<double>>& points, const std::string& phase)>;
+
+// The search after its stage: told every evaluation, in the order the study ran them.
+struct SurrogateReplay {
+  optimizers::SurrogateSearch search;
+  std::vector<std::int64_t> indices;  // the store record of each evaluation told, in order
+  bool complete = true;  // false: the batches stopped short (a study not finished)
+};
+
+// The ask/tell loop of the stage: builds a new search before every round, tells it every
+// evaluation so far (failures as FailedStandIn), asks for the next batch and has `evaluate`
+// run it, until the budget is spent or `evaluate` stops short. Throws std::runtime_error when
+// every evaluation of the initial design failed or was skipped.
+SurrogateReplay DriveSurrogateSearch(const StudySpec& spec, const PrerunConstraints& prerun,
+                                     const ResultStore& store, const SurrogateBatch& evaluate);
+
+// The search of a study that ran (or part-ran) into `store`, rebuilt by the same loop with the
+// store's screening records answering every point: the same proposals, the same evaluations in
+// the same order, hence the same model, bit for bit, as the study's last one (a resumed study
+// relies on the same replay). What a report of a gp_ei study draws its model from.
+SurrogateReplay ReplaySurrogateSearch(const StudySpec& spec, const PrerunConstraints& prerun,
+                                      const ResultStore& store);
+
+// The store indices of the evaluations told to `replay` that succeeded, each point once, lowest
+// posterior mean of the final model first (ties: the earliest): the order in which the
+// confirmation stage takes a gp_ei study's designs.
+std::vector<std::int64_t> RankByPosteriorMean(const SurrogateReplay& replay,
+                                              const ResultStore& store);
+
 struct SurrogateStageResult {
   std::string termination;  // what stopped it and which design it recommends, and why
   // The store index of the recommended evaluation (the lowest posterior mean among the
   // evaluated points that succeeded), or -1 when none succeeded.
   std::int64_t best_index = -1;
+  // RankByPosteriorMean of the final search: the designs the confirmation stage confirms.
+  std::vector<std::int64_t> ranked;
 };
 
 // Runs the stage: phase "design" for the initial design, "search" for the rest. The pre-run

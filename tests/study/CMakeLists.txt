@@ -151,6 +151,7 @@ add_executable(runner_tests
   runner/study_runner_test.cc
   runner/optimize_stages_test.cc
   runner/surrogate_study_test.cc
+  runner/surrogate_confirm_test.cc
   runner/resolved_options_test.cc
 )
 target_link_libraries(runner_tests PRIVATE interlock_study interlock_study_report GTest::gtest_main)
