@@ -9,6 +9,7 @@ add_library(interlock_reports
   fidelity_check.cc
   record_stats.cc
   optimization_report.cc
+  surrogate_report.cc
   study_plots.cc
   html_report.cc
   plots/chart.cc

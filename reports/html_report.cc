@@ -182,7 +182,8 @@ void WriteHtmlReport(const ResultStore& store, const StudySpec* spec, const std:
   figures("Plots", svgs, "image/svg+xml");
   figures("Specimen renders", pngs, "image/png");
   // The Markdown reports, most specific first, as text (their tables read as-is).
-  for (const char* preferred : {"optimization.md", "cyclic.md", "summary.md", "evaluations.md"}) {
+  for (const char* preferred : {"optimization.md", "surrogate.md", "cyclic.md", "summary.md",
+                                "evaluations.md"}) {
     for (const std::string& f : markdown) {
       if (fs::path(f).filename() != preferred) continue;
       html += fmt::format("<h2>{}</h2>\n<pre>{}</pre>\n", preferred, Escape(ReadFile(f)));

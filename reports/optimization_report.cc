@@ -12,6 +12,7 @@
 
 #include "reports/cyclic_table.h"
 #include "reports/record_stats.h"
+#include "reports/surrogate_report.h"
 
 namespace interlock {
 namespace {
@@ -419,6 +420,7 @@ void WriteOptimizationReport(const ResultStore& store, const StudySpec& spec,
   if (!md_file) throw StoreError("cannot write " + md_path);
   files.files.push_back(md_path);
   WriteOptimizationCsv(store, spec, directory + "/optimization.csv", files);
+  WriteSurrogateReport(store, spec, directory, files);  // gp_ei studies only
 }
 
 }  // namespace interlock

@@ -9,6 +9,7 @@ add_executable(report_tests
   frame_file_test.cc
   study_plots_test.cc
   summary_table_test.cc
+  surrogate_report_test.cc
 )
 target_link_libraries(report_tests PRIVATE interlock_study interlock_study_report GTest::gtest_main)
 # The stores of earlier layouts the store tests keep (tests/study/store/data/*/README.md).
