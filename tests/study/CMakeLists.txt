@@ -61,7 +61,7 @@ add_executable(morphology_tests
   lab/morphology/template_match_test.cc
 )
 target_link_libraries(morphology_tests PRIVATE interlock_morphology GTest::gtest_main)
-# template_json_test.cc reads the templates of configs/repose-round-unit-*.json.
+# template_json_test.cc reads the templates of docs/studies/repose/repose-round-unit-*/config.json.
 target_compile_definitions(morphology_tests PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(morphology_tests DISCOVERY_TIMEOUT 60)
 

@@ -95,13 +95,15 @@ TEST(TemplateJson, StructureErrors) {
   EXPECT_NE(twice.rule().find("repeats"), std::string::npos);
 }
 
-// configs/repose-round-unit-N.json poured the rounder family as inline templates before it was
-// built in (docs/repose-test-log.md); their positions were written to 1e-12 m. Those heaps stand
+// The stored heaps docs/studies/repose/repose-round-unit-N/ were poured from configs (kept there
+// as config.json) that wrote the rounder family as inline templates before it was built in
+// (docs/repose-test-log.md); their positions were written to 1e-12 m. Those heaps stand
 // for "peralta-round-N" only while the two are the same clump.
 TEST(TemplateJson, RoundUnitConfigsHoldTheBuiltInRoundFamily) {
   for (int n : {3, 5, 6, 9, 11}) {
-    const std::string path = std::string(INTERLOCK_SOURCE_DIR) + "/configs/repose-round-unit-" +
-                             std::to_string(n) + ".json";
+    const std::string path = std::string(INTERLOCK_SOURCE_DIR) +
+                             "/docs/studies/repose/repose-round-unit-" + std::to_string(n) +
+                             "/config.json";
     SCOPED_TRACE(path);
     std::ifstream file(path);
     ASSERT_TRUE(file) << "cannot open " << path;
