@@ -26,3 +26,16 @@ add_test(NAME defaults_declared_once
                  --root ${PROJECT_SOURCE_DIR})
 add_test(NAME defaults_declared_once_self_test
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-defaults --self-test)
+# The user documentation against the binary: docs/tests/TEST.md shows what `interlock describe
+# TEST` prints (a stale, missing or orphan page fails), with the generator's own test; and the
+# commands README.md marks runnable, run as shown in a scratch copy of the tracked files.
+add_test(NAME test_docs_up_to_date
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/generate-test-docs --check
+                 --interlock $<TARGET_FILE:interlock> --docs ${PROJECT_SOURCE_DIR}/docs/tests)
+add_test(NAME test_docs_self_test
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/generate-test-docs --self-test)
+add_test(NAME readme_commands
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-readme
+                 --root ${PROJECT_SOURCE_DIR} --build ${PROJECT_BINARY_DIR})
+add_test(NAME readme_commands_self_test
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-readme --self-test)
