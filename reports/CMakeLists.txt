@@ -11,11 +11,16 @@ add_library(interlock_reports
   optimization_report.cc
   study_plots.cc
   html_report.cc
+  html_table.cc
+  markdown_html.cc
+  headline.cc
+  reference_designs.cc
+  gradation_curves.cc
   plots/chart.cc
   plots/specimen_render.cc
 )
 target_include_directories(interlock_reports PUBLIC ${PROJECT_SOURCE_DIR})
 # interlock_study: the registry makes the study's test by name for its metrics' units.
 target_link_libraries(interlock_reports PUBLIC interlock_store interlock_config interlock_lab_metrics
-                      interlock_study fmt::fmt
+                      interlock_study interlock_geogrid fmt::fmt
                       PRIVATE Eigen3::Eigen PkgConfig::CAIRO)

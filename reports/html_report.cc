@@ -2,14 +2,21 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
 #include <vector>
 
+#include "reports/headline.h"
+#include "reports/html_table.h"
+#include "reports/markdown_html.h"
+
 namespace interlock {
 namespace {
+
+using html::Escape;
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -18,85 +25,57 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
-std::string Escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out.push_back(c);
-    }
+// What a plot shows, for its caption (the file name says nothing to a reader).
+std::string Caption(const std::string& file) {
+  static const std::pair<const char*, const char*> kCaptions[] = {
+      {"gradation_curves.svg", "Gradation curves: percent passing against sieve size of the best "
+                               "design and the references, with the geogrid's aperture and rib "
+                               "length."},
+      {"rut_vs_cycles.svg", "Rut against load cycles with the geogrid (solid) and without "
+                            "(dashed); the band spans the replicates."},
+      {"convergence.svg", "The objective of every evaluation in order, and the best so far; "
+                          "failed and skipped evaluations as crosses on the axis."},
+      {"design_points.svg", "Every design point, coloured by the objective; grey crosses: skipped "
+                            "or failed."},
+      {"porosity_profile.svg", "Porosity against height in the best design's layer, before and "
+                               "after loading."},
+      {"force_extension.svg", "Rib force against extension, against the target stiffness."},
+      {"heap_profile.svg", "The heap's surface profile and its fitted slope."},
+      {"fidelity_check.svg", "Ruts at the screening fidelity against the confirmation's."},
+  };
+  const std::string name = std::filesystem::path(file).filename().string();
+  for (const auto& [known, caption] : kCaptions) {
+    if (name == known) return caption;
   }
-  return out;
+  return name;
 }
 
-// One CSV line split on commas, honouring double-quoted fields ("a, b" and "" escapes).
-std::vector<std::string> CsvFields(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t k = 0; k < line.size(); ++k) {
-    const char c = line[k];
-    if (quoted) {
-      if (c == '"' && k + 1 < line.size() && line[k + 1] == '"') {
-        fields.back().push_back('"');
-        ++k;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        fields.back().push_back(c);
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.emplace_back();
-    } else {
-      fields.back().push_back(c);
-    }
+// Plots in the order a reader asks about them: the gradation and the ruts first.
+int PlotRank(const std::string& file) {
+  static const char* kOrder[] = {"gradation_curves.svg", "rut_vs_cycles.svg", "convergence.svg",
+                                 "design_points.svg", "porosity_profile.svg"};
+  const std::string name = std::filesystem::path(file).filename().string();
+  for (int k = 0; k < 5; ++k) {
+    if (name == kOrder[k]) return k;
   }
-  return fields;
-}
-
-// The first max_rows rows and max_columns columns of a CSV file as an HTML table, in a box that
-// scrolls sideways rather than widening the page; the CSV keeps every column (a cyclic study's
-// evaluations.csv has one per metric, some sixty).
-std::string CsvTable(const std::string& csv_text, std::size_t max_rows,
-                     std::size_t max_columns = 14) {
-  std::istringstream in(csv_text);
-  std::string line, html = "<div class=\"table-wrap\"><table>\n";
-  std::size_t row = 0, hidden_columns = 0;
-  while (std::getline(in, line) && row <= max_rows) {
-    const char* cell = row == 0 ? "th" : "td";
-    const std::vector<std::string> fields = CsvFields(line);
-    html += "<tr>";
-    for (std::size_t c = 0; c < fields.size() && c < max_columns; ++c) {
-      html += fmt::format("<{0}>{1}</{0}>", cell, Escape(fields[c]));
-    }
-    if (row == 0 && fields.size() > max_columns) hidden_columns = fields.size() - max_columns;
-    html += "</tr>\n";
-    ++row;
-  }
-  if (std::getline(in, line)) html += "<tr><td>… more rows in the CSV file</td></tr>\n";
-  html += "</table></div>\n";
-  if (hidden_columns > 0) {
-    html += fmt::format("<p>{} more columns (every metric, with its unit) in the CSV file.</p>\n",
-                        hidden_columns);
-  }
-  return html;
+  return 5;
 }
 
 constexpr const char* kStyle = R"(
-body { font-family: sans-serif; max-width: 1100px; margin: 2em auto; color: #222; }
-h1 { font-size: 1.6em; } h2 { font-size: 1.25em; border-bottom: 1px solid #ccc; }
-pre { background: #f6f6f6; padding: 0.8em; overflow-x: auto; font-size: 0.85em; }
-table { border-collapse: collapse; font-size: 0.8em; margin: 0.5em 0; }
+body { font-family: sans-serif; max-width: 1100px; margin: 1em auto; padding: 0 1em; color: #222; }
+h1 { font-size: 1.5em; margin: 0.3em 0; } h2 { font-size: 1.25em; border-bottom: 1px solid #ccc; }
+h3 { font-size: 1.1em; } h4 { font-size: 1em; }
+table { border-collapse: collapse; font-size: 0.85em; margin: 0.5em 0; }
 .table-wrap { overflow-x: auto; max-width: 100%; }
-td, th { border: 1px solid #ccc; padding: 2px 6px; text-align: left; }
+td, th { border: 1px solid #ccc; padding: 2px 6px; text-align: left; vertical-align: top; }
+th { background: #f3f3f3; } td.num { text-align: right; font-variant-numeric: tabular-nums; }
+#headline { background: #f4f8fb; border: 1px solid #c8d8e8; padding: 0.4em 0.8em; }
+#headline table { font-size: 0.9em; } .answer { font-size: 1.1em; } .status { margin: 0.3em 0; }
+.note { font-size: 0.85em; color: #555; }
 figure { margin: 1em 0; } figcaption { font-size: 0.85em; color: #555; }
 img { max-width: 100%; border: 1px solid #eee; }
-.warning { background: #fff3cd; padding: 0.6em; border: 1px solid #e0c060; }
+details { margin: 0.5em 0; } summary { cursor: pointer; font-weight: bold; }
+.warning { background: #fff3cd; padding: 0.4em; border: 1px solid #e0c060; }
 )";
 
 // Counts the decoded images once the page has loaded: the headless-browser check reads it.
@@ -108,6 +87,28 @@ window.addEventListener('load', function () {
   }
   document.body.setAttribute('data-images', String(images.length));
   document.body.setAttribute('data-images-ok', String(ok));
+  // Where the headline ends on the page [CSS px]: the answer must be on the first screen.
+  var headline = document.getElementById('headline');
+  if (headline) {
+    var box = headline.getBoundingClientRect();
+    document.body.setAttribute('data-headline-bottom', String(Math.ceil(box.bottom + window.scrollY)));
+  }
+  // Tables wider than the page: one that overflows its container and is not inside a box
+  // that scrolls sideways within the viewport.
+  var tables = document.getElementsByTagName('table'), overflowing = 0;
+  for (var t = 0; t < tables.length; ++t) {
+    var wrap = tables[t].closest('.table-wrap');
+    if (wrap) {
+      var style = window.getComputedStyle(wrap).overflowX;
+      var scrolls = style === 'auto' || style === 'scroll';
+      if (!scrolls || wrap.getBoundingClientRect().right > window.innerWidth) ++overflowing;
+    } else if (tables[t].scrollWidth > tables[t].parentElement.clientWidth) {
+      ++overflowing;
+    }
+  }
+  document.body.setAttribute('data-tables', String(tables.length));
+  document.body.setAttribute('data-tables-overflowing', String(overflowing));
+  document.body.setAttribute('data-page-width', String(document.documentElement.scrollWidth));
 });
 )";
 
@@ -136,6 +137,31 @@ std::string Base64(const std::string& bytes) {
   return out;
 }
 
+namespace {
+
+void AddFiles(std::string& html, const ResultStore& store, const std::string& directory,
+              const std::vector<std::string>& linked) {
+  namespace fs = std::filesystem;
+  html += "<h2>Files</h2>\n<ul>\n";
+  const fs::path store_file = fs::path(store.path());
+  std::error_code ec;
+  const fs::path relative_store = fs::relative(store_file, fs::path(directory), ec);
+  html += fmt::format("<li><a href=\"{0}\">{0}</a> (the HDF5 result store)</li>\n",
+                      Escape(ec ? store_file.string() : relative_store.string()));
+  for (const std::string& f : linked) {
+    const fs::path relative = fs::relative(fs::path(f), fs::path(directory), ec);
+    const std::string shown = ec ? f : relative.string();
+    const std::string ext = fs::path(f).extension().string();
+    html += fmt::format("<li><a href=\"{0}\">{0}</a>{1}</li>\n", Escape(shown),
+                        ext == ".xdmf"  ? " (ParaView: <code>paraview FILE</code>)"
+                        : ext == ".csv" ? " (full precision, SI units)"
+                                        : "");
+  }
+  html += "</ul>\n";
+}
+
+}  // namespace
+
 void WriteHtmlReport(const ResultStore& store, const StudySpec* spec, const std::string& directory,
                      ReportFiles& files) {
   namespace fs = std::filesystem;
@@ -143,55 +169,59 @@ void WriteHtmlReport(const ResultStore& store, const StudySpec* spec, const std:
   html += fmt::format("<title>Interlock report: {}</title>\n<style>{}</style>\n<script>{}</script>\n</head>\n<body>\n",
                       Escape(store.study_name()), kStyle, kCheckScript);
   html += fmt::format("<h1>Interlock report: {}</h1>\n", Escape(store.study_name()));
-  if (spec && !spec->description.empty()) html += "<p>" + Escape(spec->description) + "</p>\n";
   if (!store.finished()) {
-    html += "<p class=\"warning\">The study has not finished (still running, or interrupted): this "
-            "report shows what is finished.</p>\n";
+    html += "<p class=\"warning\">The study has not finished (still running, or interrupted): "
+            "this report shows what is finished.</p>\n";
   }
-  std::vector<std::string> svgs, markdown, csvs, pngs;
+  // The answer first (reports/headline.h), then what it rests on.
+  html += HeadlineHtml(store, spec);
+  if (spec && !spec->description.empty()) {
+    html += "<details><summary>The study</summary><p>" + Escape(spec->description) +
+            "</p></details>\n";
+  }
+  std::vector<std::string> svgs, markdown, linked, pngs;
   for (const std::string& f : files.files) {
     const std::string ext = fs::path(f).extension().string();
     if (ext == ".svg") svgs.push_back(f);
     if (ext == ".md") markdown.push_back(f);
-    if (ext == ".csv" || ext == ".xdmf") csvs.push_back(f);
+    if (ext == ".csv" || ext == ".xdmf" || ext == ".md") linked.push_back(f);
     if (ext == ".png") pngs.push_back(f);
   }
-  html += "<h2>Files</h2>\n<ul>\n";
-  const fs::path store_file = fs::path(store.path());
-  std::error_code ec;
-  const fs::path relative_store = fs::relative(store_file, fs::path(directory), ec);
-  html += fmt::format("<li><a href=\"{0}\">{0}</a> (the HDF5 result store)</li>\n",
-                      Escape(ec ? store_file.string() : relative_store.string()));
-  for (const std::string& f : csvs) {
-    const fs::path relative = fs::relative(fs::path(f), fs::path(directory), ec);
-    const std::string shown = ec ? f : relative.string();
-    html += fmt::format("<li><a href=\"{0}\">{0}</a>{1}</li>\n", Escape(shown),
-                        fs::path(f).extension() == ".xdmf" ? " (ParaView: <code>paraview FILE</code>)" : "");
-  }
-  html += "</ul>\n";
+  std::stable_sort(svgs.begin(), svgs.end(),
+                   [](const std::string& a, const std::string& b) { return PlotRank(a) < PlotRank(b); });
   // Images embedded as data: URIs, so that the page needs nothing beside it.
   auto figures = [&](const char* heading, const std::vector<std::string>& images, const char* mime) {
     if (images.empty()) return;
     html += fmt::format("<h2>{}</h2>\n", heading);
     for (const std::string& f : images) {
-      html += fmt::format("<figure><img alt=\"{0}\" src=\"data:{1};base64,{2}\">"
+      const std::string caption = mime == std::string("image/png")
+                                      ? fs::path(f).stem().string()
+                                      : Caption(f);
+      html += fmt::format("<figure data-file=\"{3}\"><img alt=\"{0}\" src=\"data:{1};base64,{2}\">"
                           "<figcaption>{0}</figcaption></figure>\n",
-                          Escape(fs::path(f).filename().string()), mime, Base64(ReadFile(f)));
+                          Escape(caption), mime, Base64(ReadFile(f)),
+                          Escape(fs::path(f).filename().string()));
     }
   };
   figures("Plots", svgs, "image/svg+xml");
   figures("Specimen renders", pngs, "image/png");
-  // The Markdown reports, most specific first, as text (their tables read as-is).
+  // The Markdown reports, most specific first, as HTML (their .md files stay beside the page).
+  html += "<h2>Tables</h2>\n";
+  bool first = true;
   for (const char* preferred : {"optimization.md", "cyclic.md", "summary.md", "evaluations.md"}) {
     for (const std::string& f : markdown) {
       if (fs::path(f).filename() != preferred) continue;
-      html += fmt::format("<h2>{}</h2>\n<pre>{}</pre>\n", preferred, Escape(ReadFile(f)));
+      html += fmt::format("<details{}><summary>{}</summary>\n{}</details>\n", first ? " open" : "",
+                          preferred, html::MarkdownToHtml(ReadFile(f)));
+      first = false;
     }
   }
-  for (const std::string& f : csvs) {
+  for (const std::string& f : linked) {
     if (fs::path(f).filename() != "evaluations.csv") continue;
-    html += "<h2>evaluations.csv</h2>\n" + CsvTable(ReadFile(f), 200);
+    html += "<details><summary>evaluations.csv (rounded to 4 significant digits)</summary>\n" +
+            html::CsvTable(ReadFile(f), 200) + "</details>\n";
   }
+  AddFiles(html, store, directory, linked);
   html += "</body>\n</html>\n";
   const std::string path = directory + "/index.html";
   std::ofstream out(path);

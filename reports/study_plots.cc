@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "reports/cyclic_table.h"
+#include "reports/gradation_curves.h"
 #include "reports/plots/chart.h"
 #include "reports/plots/specimen_render.h"
 #include "study/store/frame_file.h"
@@ -305,6 +306,7 @@ void WriteStudyPlots(const ResultStore& store, const StudySpec& spec, const std:
   Convergence(store, spec, directory, files);
   DesignPoints(store, spec, directory, files);
   if (spec.test.name == "cyclic_plate") {
+    WriteGradationCurves(store, spec, directory, files);
     CyclicPlots(store, spec, directory, files);
     Renders(store, directory, files);
   }

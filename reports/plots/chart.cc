@@ -98,18 +98,47 @@ struct PlotArea {
   double left, top, right, bottom;  // pixel box
   Range x, y;
   std::vector<double> x_ticks, y_ticks;
-  double Px(double v) const { return left + (v - x.lo) / (x.hi - x.lo) * (right - left); }
+  bool x_log = false;  // x, x_ticks hold log10 of the data; Px takes the data itself
+  double Px(double v) const {
+    if (x_log) v = v > 0.0 ? std::log10(v) : -std::numeric_limits<double>::infinity();
+    return left + (v - x.lo) / (x.hi - x.lo) * (right - left);
+  }
   double Py(double v) const { return bottom - (v - y.lo) / (y.hi - y.lo) * (bottom - top); }
 
-  void Prepare() {
+  void Prepare(bool y_fixed = false) {
     x.Fix();
     y.Fix();
-    x_ticks = NiceTicks(x.lo, x.hi);
+    x_ticks = x_log ? LogTicks(x.lo, x.hi) : NiceTicks(x.lo, x.hi);
     y_ticks = NiceTicks(y.lo, y.hi);
-    x.lo = std::min(x.lo, x_ticks.front());
-    x.hi = std::max(x.hi, x_ticks.back());
+    if (x_log) {
+      // A log axis spans its data's decades' 1-2-5 ticks around the data, not whole decades.
+      const double lo = x.lo, hi = x.hi;
+      for (double t : x_ticks) {
+        if (t <= lo) x.lo = t;
+      }
+      for (auto t = x_ticks.rbegin(); t != x_ticks.rend(); ++t) {
+        if (*t >= hi) x.hi = *t;
+      }
+      std::erase_if(x_ticks, [&](double t) { return t < x.lo - 1e-9 || t > x.hi + 1e-9; });
+    } else {
+      x.lo = std::min(x.lo, x_ticks.front());
+      x.hi = std::max(x.hi, x_ticks.back());
+    }
+    if (y_fixed) {
+      std::erase_if(y_ticks, [&](double t) { return t < y.lo - 1e-9 || t > y.hi + 1e-9; });
+      return;
+    }
     y.lo = std::min(y.lo, y_ticks.front());
     y.hi = std::max(y.hi, y_ticks.back());
+  }
+
+  // log10 of the 1, 2, 5 × 10^k values over [lo, hi] (given as log10), one beyond each end.
+  static std::vector<double> LogTicks(double lo, double hi) {
+    std::vector<double> ticks;
+    for (int d = static_cast<int>(std::floor(lo)) - 1; d <= static_cast<int>(std::ceil(hi)); ++d) {
+      for (double m : {1.0, 2.0, 5.0}) ticks.push_back(std::log10(m) + d);
+    }
+    return ticks;
   }
 
   void DrawAxes(cairo_t* cr, const std::string& x_label, const std::string& y_label,
@@ -117,8 +146,9 @@ struct PlotArea {
     cairo_set_line_width(cr, 1.0);
     cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
     for (double t : x_ticks) {
-      cairo_move_to(cr, Px(t), top);
-      cairo_line_to(cr, Px(t), bottom);
+      const double px = Px(x_log ? std::pow(10.0, t) : t);
+      cairo_move_to(cr, px, top);
+      cairo_line_to(cr, px, bottom);
     }
     for (double t : y_ticks) {
       cairo_move_to(cr, left, Py(t));
@@ -130,7 +160,11 @@ struct PlotArea {
     cairo_stroke(cr);
     const double xs = x_ticks.size() > 1 ? x_ticks[1] - x_ticks[0] : 1.0;
     const double ys = y_ticks.size() > 1 ? y_ticks[1] - y_ticks[0] : 1.0;
-    for (double t : x_ticks) Text(cr, TickText(t, xs), Px(t), bottom + 5, 0.5, 0.0, font);
+    for (double t : x_ticks) {
+      const double v = x_log ? std::pow(10.0, t) : t;
+      const std::string label = x_log ? fmt::format("{:g}", v) : TickText(t, xs);
+      Text(cr, label, Px(v), bottom + 5, 0.5, 0.0, font);
+    }
     for (double t : y_ticks) Text(cr, TickText(t, ys), left - 6, Py(t), 1.0, 0.5, font);
     if (!x_label.empty()) Text(cr, x_label, 0.5 * (left + right), bottom + 8 + 2 * font, 0.5, 0.0, font);
     if (!y_label.empty()) {
@@ -183,57 +217,132 @@ Rgb Viridis(double t) {
   return {a.r + f * (b.r - a.r), a.g + f * (b.g - a.g), a.b + f * (b.b - a.b)};
 }
 
+namespace {
+
+void DrawMarker(cairo_t* cr, const Series& s, double px, double py) {
+  if (s.cross) {
+    cairo_set_line_width(cr, 1.8);
+    cairo_move_to(cr, px - 4, py - 4);
+    cairo_line_to(cr, px + 4, py + 4);
+    cairo_move_to(cr, px - 4, py + 4);
+    cairo_line_to(cr, px + 4, py - 4);
+    cairo_stroke(cr);
+    return;
+  }
+  cairo_new_sub_path(cr);
+  cairo_arc(cr, px, py, 3.5, 0, 2 * M_PI);
+  if (s.hollow) {
+    cairo_set_line_width(cr, 1.5);
+    cairo_stroke(cr);
+  } else {
+    cairo_fill(cr);
+  }
+}
+
+void DrawSeries(cairo_t* cr, const PlotArea& f, const Series& s) {
+  const double dash[] = {6.0, 4.0};
+  const std::size_t n = std::min(s.x.size(), s.y.size());
+  // The band first, under every line: lower edge forward, upper edge back.
+  if (s.band_lo.size() == s.x.size() && s.band_hi.size() == s.x.size() && !s.x.empty()) {
+    cairo_set_source_rgba(cr, s.color.r, s.color.g, s.color.b, 0.18);
+    bool any = false;
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      if (!std::isfinite(s.band_lo[k])) continue;
+      if (any) cairo_line_to(cr, f.Px(s.x[k]), f.Py(s.band_lo[k]));
+      else cairo_move_to(cr, f.Px(s.x[k]), f.Py(s.band_lo[k]));
+      any = true;
+    }
+    for (std::size_t k = s.x.size(); k-- > 0;) {
+      if (std::isfinite(s.band_hi[k])) cairo_line_to(cr, f.Px(s.x[k]), f.Py(s.band_hi[k]));
+    }
+    if (any) cairo_close_path(cr);
+    cairo_fill(cr);
+  }
+  SetColor(cr, s.color);
+  cairo_set_line_width(cr, s.width);
+  cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0.0);
+  if (s.line) {
+    bool started = false;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) {
+        started = false;
+        continue;
+      }
+      if (started) cairo_line_to(cr, f.Px(s.x[k]), f.Py(s.y[k]));
+      else cairo_move_to(cr, f.Px(s.x[k]), f.Py(s.y[k]));
+      started = true;
+    }
+    cairo_stroke(cr);
+  }
+  cairo_set_dash(cr, dash, 0, 0.0);
+  if (s.markers) {
+    for (std::size_t k = 0; k < n; ++k) {
+      if (std::isfinite(s.x[k]) && std::isfinite(s.y[k])) DrawMarker(cr, s, f.Px(s.x[k]), f.Py(s.y[k]));
+    }
+  }
+}
+
+}  // namespace
+
 void WriteSvg(const Chart& chart, const std::string& path) {
   Canvas canvas(path, chart.width, chart.height);
   cairo_t* cr = canvas.cr.get();
-  PlotArea f{80.0, 40.0, chart.width - 250.0, chart.height - 60.0, {}, {}, {}, {}};
+  bool legend = false;
+  for (const Series& s : chart.series) legend = legend || !s.label.empty();
+  const double right_margin = legend && chart.legend_width > 0 ? chart.legend_width : 30.0;
+  PlotArea f{80.0, 40.0, chart.width - right_margin, chart.height - 60.0, {}, {}, {}, {}};
+  f.x_log = chart.x_log;
+  auto add_x = [&](double v) {
+    if (!chart.x_log) f.x.Add(v);
+    else if (v > 0.0) f.x.Add(std::log10(v));
+  };
   for (const Series& s : chart.series) {
-    for (double v : s.x) f.x.Add(v);
+    for (double v : s.x) add_x(v);
     for (double v : s.y) f.y.Add(v);
+    for (double v : s.band_lo) f.y.Add(v);
+    for (double v : s.band_hi) f.y.Add(v);
   }
+  for (const VerticalLine& v : chart.vertical_lines) add_x(v.x);
   if (chart.y_from_zero) f.y.Add(0.0);
-  f.Prepare();
+  const bool y_fixed = std::isfinite(chart.y_min) && std::isfinite(chart.y_max);
+  if (y_fixed) f.y.lo = chart.y_min, f.y.hi = chart.y_max;
+  f.Prepare(y_fixed);
   SetColor(cr, {0.1, 0.1, 0.1});
   Text(cr, chart.title, 0.5 * chart.width, 12, 0.5, 0.0, kTitleSize);
   f.DrawAxes(cr, chart.x_label, chart.y_label);
   cairo_save(cr);
   cairo_rectangle(cr, f.left, f.top, f.right - f.left, f.bottom - f.top);
   cairo_clip(cr);
-  for (const Series& s : chart.series) {
-    SetColor(cr, s.color);
-    cairo_set_line_width(cr, s.width);
-    const double dash[] = {6.0, 4.0};
-    cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0.0);
-    if (s.line) {
-      bool started = false;
-      for (std::size_t k = 0; k < s.x.size() && k < s.y.size(); ++k) {
-        if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) {
-          started = false;
-          continue;
-        }
-        if (started) cairo_line_to(cr, f.Px(s.x[k]), f.Py(s.y[k]));
-        else cairo_move_to(cr, f.Px(s.x[k]), f.Py(s.y[k]));
-        started = true;
-      }
-      cairo_stroke(cr);
-    }
+  for (const Series& s : chart.series) DrawSeries(cr, f, s);
+  const double dash[] = {5.0, 4.0};
+  for (std::size_t k = 0; k < chart.vertical_lines.size(); ++k) {
+    const VerticalLine& v = chart.vertical_lines[k];
+    SetColor(cr, v.color);
+    cairo_set_line_width(cr, 1.2);
+    cairo_set_dash(cr, dash, v.dashed ? 2 : 0, 0.0);
+    cairo_move_to(cr, f.Px(v.x), f.top);
+    cairo_line_to(cr, f.Px(v.x), f.bottom);
+    cairo_stroke(cr);
     cairo_set_dash(cr, dash, 0, 0.0);
-    if (s.markers) {
-      for (std::size_t k = 0; k < s.x.size() && k < s.y.size(); ++k) {
-        if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
-        cairo_arc(cr, f.Px(s.x[k]), f.Py(s.y[k]), 3.5, 0, 2 * M_PI);
-        cairo_fill(cr);
-      }
-    }
+    // Labels staggered down the line so that two close lines' labels do not overlap.
+    Text(cr, v.label, f.Px(v.x) + 4, f.top + 6 + 16 * static_cast<double>(k), 0.0, 0.0, 11.0);
+  }
+  SetColor(cr, {0.1, 0.1, 0.1});
+  for (const PointLabel& l : chart.point_labels) {
+    if (std::isfinite(l.x) && std::isfinite(l.y)) Text(cr, l.text, f.Px(l.x) + 6, f.Py(l.y) - 4, 0.0, 1.0, 10.0);
   }
   cairo_restore(cr);
   // Legend to the right of the plot.
   double ly = f.top + 4;
   for (const Series& s : chart.series) {
-    if (s.label.empty()) continue;
+    if (s.label.empty() || chart.legend_width <= 0) continue;
+    if (!s.band_lo.empty()) {
+      cairo_set_source_rgba(cr, s.color.r, s.color.g, s.color.b, 0.18);
+      cairo_rectangle(cr, f.right + 12, ly, 24, 12);
+      cairo_fill(cr);
+    }
     SetColor(cr, s.color);
     cairo_set_line_width(cr, s.width);
-    const double dash[] = {6.0, 4.0};
     cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0.0);
     if (s.line) {
       cairo_move_to(cr, f.right + 12, ly + 6);
@@ -241,10 +350,7 @@ void WriteSvg(const Chart& chart, const std::string& path) {
       cairo_stroke(cr);
     }
     cairo_set_dash(cr, dash, 0, 0.0);
-    if (s.markers) {
-      cairo_arc(cr, f.right + 24, ly + 6, 3.5, 0, 2 * M_PI);
-      cairo_fill(cr);
-    }
+    if (s.markers) DrawMarker(cr, s, f.right + 24, ly + 6);
     SetColor(cr, {0.1, 0.1, 0.1});
     Text(cr, s.label, f.right + 42, ly + 6, 0.0, 0.5, 11.0);
     ly += 18;

@@ -8,6 +8,7 @@
 // Linux desktop already carries.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,26 @@ struct Series {
   bool markers = false;  // draw a dot at each point
   bool dashed = false;
   double width = 1.5;    // line width [px]
+  // A shaded band between band_lo and band_hi at each x (the replicates' spread: mean ± s.e.
+  // or min–max); empty: none. Drawn under the lines, in the series' colour, translucent.
+  std::vector<double> band_lo, band_hi;
+  bool hollow = false;   // markers drawn as rings (e.g. a failed or skipped evaluation)
+  bool cross = false;    // markers drawn as crosses instead of dots
+};
+
+// A vertical line across the plot at x (a geogrid's aperture, the layer's top), labelled at
+// its top.
+struct VerticalLine {
+  double x = 0.0;
+  std::string label;
+  Rgb color{0.4, 0.4, 0.4};
+  bool dashed = true;
+};
+
+// A text placed at a data point (a confirmation evaluation's name beside its marker).
+struct PointLabel {
+  double x = 0.0, y = 0.0;
+  std::string text;
 };
 
 struct Chart {
@@ -34,6 +55,12 @@ struct Chart {
   std::vector<Series> series;
   double width = 820.0, height = 460.0;  // [px]
   bool y_from_zero = false;              // include 0 in the y range
+  bool x_log = false;                    // logarithmic x axis (decades; x must be > 0)
+  // Fixed y range (both finite: used as is, no "nice" widening); NaN: from the data.
+  double y_min = std::nan(""), y_max = std::nan("");
+  double legend_width = 250.0;           // [px] right of the plot for the legend; 0: none
+  std::vector<VerticalLine> vertical_lines;
+  std::vector<PointLabel> point_labels;
 };
 
 // The i-th colour of a qualitative palette (Okabe & Ito 2008, colour-blind safe).
