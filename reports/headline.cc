@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iterator>
 
@@ -32,12 +33,18 @@ void Add(std::string& text, fmt::format_string<Args...> format, Args&&... args) 
   fmt::format_to(std::back_inserter(text), format, std::forward<Args>(args)...);
 }
 
-// "14.2 ± 0.4" from a value and its standard error in the same unit, 4 significant digits on
-// the value, 2 on the error; "—" when missing; the error left out for one replicate.
+// "34.4 ± 3.4" from a value and its standard error in the same unit: the error to 2
+// significant digits and the value to the same decimal place (no digits the scatter does not
+// support; at most 4 significant ones); "—" when missing; no error for one replicate (0) or
+// one lost in rounding (a spread of 1e-14 between identical replicates).
 std::string WithError(double value, double error) {
   if (!std::isfinite(value)) return "—";
-  if (!std::isfinite(error) || error == 0.0) return Significant(value);
-  return fmt::format("{} ± {}", Significant(value), Significant(error, 2));
+  if (!std::isfinite(error) || error <= 1e-9 * std::abs(value)) return Significant(value);
+  const int decimals = std::max(0, 1 - static_cast<int>(std::floor(std::log10(error))));
+  const int value_digits =
+      value == 0.0 ? 1 : 1 + static_cast<int>(std::floor(std::log10(std::abs(value))));
+  if (value_digits + decimals > 4) return fmt::format("{} ± {}", Significant(value), Significant(error, 2));
+  return fmt::format("{:.{}f} ± {:.{}f}", value, decimals, error, decimals);
 }
 std::string MmText(const Stat& s) { return WithError(1e3 * s.mean, 1e3 * s.std_error); }
 std::string PercentText(const Stat& s) { return WithError(100 * s.mean, 100 * s.std_error); }
@@ -84,7 +91,9 @@ std::string CyclicOptimizeHtml(const ResultStore& store, const StudySpec& spec) 
   std::string out;
   Add(out, "<p class=\"answer\">Best gradation: <b>{}</b> ({}).</p>\n",
       Escape(GradationText(spec, best)), Escape(DesignVariablesText(spec, best)));
-  const double cycles = report_stats::Number(spec, best, "/cycles");
+  // The cycles the best design's runs made (a store's older records lack their options).
+  double cycles = Of(best, "cycles_run").mean;
+  if (!std::isfinite(cycles)) cycles = report_stats::Number(spec, best, "/cycles");
   const double to = report_stats::Number(spec, best, "/extrapolate_to");
   std::vector<std::vector<std::string>> rows;
   bool footnote = false;

@@ -33,7 +33,11 @@ std::vector<NamedDesign> ReportedDesigns(const ResultStore& store, const StudySp
   for (const ReferenceDesignSpec& r : spec.confirm.references) {
     const EvaluationRecord* latest = nullptr;
     for (const EvaluationRecord& e : all) {
-      if (ReferenceNameOf(e) == r.name) latest = &e;
+      // "reference:NAME"; a store written before the phase carried the name says "reference"
+      // and the reference is known by its point.
+      const bool named = ReferenceNameOf(e) == r.name;
+      const bool by_point = e.phase == "reference" && e.point == r.point;
+      if (named || by_point) latest = &e;
     }
     if (latest) designs.push_back({latest, r.name, false});
   }

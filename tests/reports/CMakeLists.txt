@@ -5,6 +5,9 @@ add_executable(report_tests
   csv_tables_test.cc
   cyclic_table_test.cc
   fidelity_check_test.cc
+  gradation_curves_test.cc
+  headline_test.cc
+  html_table_test.cc
   html_report_test.cc
   frame_file_test.cc
   study_plots_test.cc

@@ -15,6 +15,7 @@
 #include "study/config/config_file.h"
 #include "study/config/study_parser.h"
 #include "study/runner/study_runner.h"
+#include "tests/reports/cyclic_optimize_store.h"
 
 namespace interlock {
 namespace {
@@ -44,6 +45,37 @@ std::string RunCommand(const std::string& command) {
   while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
   pclose(pipe);
   return out;
+}
+
+// The page as headless Chromium renders it in a 1280 x 900 window, after its load script ran;
+// "" when Chromium is not installed.
+std::string DumpDom(const std::string& page) {
+  std::string browser;
+  for (const char* candidate : {"/usr/bin/chromium", "/usr/bin/chromium-browser"}) {
+    if (std::filesystem::exists(candidate)) browser = candidate;
+  }
+  if (browser.empty()) return "";
+  return RunCommand(browser + " --headless --no-sandbox --disable-gpu --window-size=1280,900 "
+                              "--virtual-time-budget=5000 --dump-dom file://" + page +
+                    " 2>/dev/null");
+}
+
+// The value of <body name="...">, "" when missing.
+std::string Attribute(const std::string& dom, const std::string& name) {
+  const std::regex value(name + "=\"([^\"]*)\"");
+  std::smatch m;
+  return std::regex_search(dom, m, value) ? m[1].str() : "";
+}
+
+// The headline ends within the first screen (900 px) and no table runs past the 1280 px page.
+void ExpectFirstScreenAndNoWideTable(const std::string& dom) {
+  const std::string bottom = Attribute(dom, "data-headline-bottom");
+  ASSERT_FALSE(bottom.empty()) << dom.substr(0, 600);
+  EXPECT_LE(std::stoi(bottom), 900) << "the headline ends " << bottom << " px down";
+  EXPECT_NE(Attribute(dom, "data-tables"), "0");
+  EXPECT_EQ(Attribute(dom, "data-tables-overflowing"), "0");
+  ASSERT_FALSE(Attribute(dom, "data-page-width").empty());
+  EXPECT_LE(std::stoi(Attribute(dom, "data-page-width")), 1280);
 }
 
 TEST(HtmlReport, PageHoldsThePlotsAndLoadsInHeadlessChromium) {
@@ -80,21 +112,43 @@ TEST(HtmlReport, PageHoldsThePlotsAndLoadsInHeadlessChromium) {
   EXPECT_TRUE(std::filesystem::exists(dir + "/report/design_points.svg"));
   EXPECT_NE(page.find("evaluations.csv"), std::string::npos);
 
-  // The browser check: Chromium renders the page and the page's own script counts the images
-  // that decoded.
-  std::string browser;
-  for (const char* candidate : {"/usr/bin/chromium", "/usr/bin/chromium-browser"}) {
-    if (std::filesystem::exists(candidate)) browser = candidate;
+  EXPECT_EQ(page.find("<pre>"), std::string::npos);  // the Markdown reports are HTML now
+
+  // The browser check: Chromium renders the page at 1280 x 900 and the page's own script counts
+  // the images that decoded, measures the headline and the tables.
+  const std::string dom = DumpDom(dir + "/report/index.html");
+  if (dom.empty()) GTEST_SKIP() << "chromium is not installed (scripts/setup-deps installs it)";
+  EXPECT_EQ(Attribute(dom, "data-images"), "2") << dom.substr(0, 400);
+  EXPECT_EQ(Attribute(dom, "data-images-ok"), "2");  // every image decoded
+  ExpectFirstScreenAndNoWideTable(dom);
+  std::filesystem::remove_all(dir);
+}
+
+// A cyclic optimization's page: the answer (best gradation, ruts, BM70, Giroud & Han) inside the
+// first 900 px, as HTML tables that stay within the page, with every plot decoded.
+TEST(HtmlReport, CyclicOptimizationAnswersOnTheFirstScreen) {
+  const std::string dir = CyclicOptimizeStore();
+  const auto store = ResultStore::OpenReadOnly(dir);
+  WriteReportTables(*store, dir + "/report");
+  const std::string path = dir + "/report/index.html";
+  const std::string page = Slurp(path);
+  EXPECT_LT(page.find("id=\"headline\""), page.find("<h2>Plots</h2>"));
+  EXPECT_EQ(page.find("<pre>"), std::string::npos);
+  EXPECT_NE(page.find("<summary>optimization.md</summary>"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/report/optimization.md"));  // still written beside
+  const std::string dom = DumpDom(path);
+  if (dom.empty()) GTEST_SKIP() << "chromium is not installed (scripts/setup-deps installs it)";
+  EXPECT_NE(Attribute(dom, "data-images"), "0");
+  EXPECT_EQ(Attribute(dom, "data-images"), Attribute(dom, "data-images-ok"));
+  ExpectFirstScreenAndNoWideTable(dom);
+  // The headline's figures are in what Chromium rendered.
+  const std::size_t headline = dom.find("id=\"headline\"");
+  ASSERT_NE(headline, std::string::npos);
+  const std::string section = dom.substr(headline, dom.find("</section>", headline) - headline);
+  for (const char* figure : {"Dmax 48 mm, Dmin 19.2 mm, fines 30 %", "BM70", "11.0 ± 1.0",
+                             "Giroud &amp; Han", "finished"}) {
+    EXPECT_NE(section.find(figure), std::string::npos) << figure;
   }
-  if (browser.empty()) GTEST_SKIP() << "chromium is not installed (scripts/setup-deps installs it)";
-  const std::string dom = RunCommand(
-      browser + " --headless --no-sandbox --disable-gpu --virtual-time-budget=5000 --dump-dom "
-                "file://" + dir + "/report/index.html 2>/dev/null");
-  const std::regex counts("data-images=\"(\\d+)\" data-images-ok=\"(\\d+)\"");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(dom, m, counts)) << dom.substr(0, 400);
-  EXPECT_EQ(m[1].str(), "2");
-  EXPECT_EQ(m[2].str(), "2");  // every image decoded
   std::filesystem::remove_all(dir);
 }
 
