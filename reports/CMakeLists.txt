@@ -16,6 +16,7 @@ add_library(interlock_reports
   headline.cc
   reference_designs.cc
   gradation_curves.cc
+  cyclic_plots.cc
   plots/chart.cc
   plots/specimen_render.cc
 )

@@ -2,8 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <memory>
+
 #include <set>
 #include <vector>
+
+#include "study/protocols/registry.h"  // the test's metric units
 
 namespace interlock::report_stats {
 
@@ -59,6 +63,23 @@ std::string UniqueColumn(const std::string& name, const std::string& kind,
   while (used.count(column)) column += "_";
   used.insert(column);
   return column;
+}
+
+ShownUnit ShownUnitOf(const std::string& si_unit) {
+  if (si_unit == "m") return {"mm", 1e3};
+  if (si_unit == "m/cycle") return {"mm/cycle", 1e3};
+  if (si_unit == "Pa") return {"kPa", 1e-3};
+  if (si_unit == "1") return {"", 1.0};
+  return {si_unit, 1.0};
+}
+
+std::string MetricUnit(const StudySpec& spec, const std::string& metric) {
+  const std::unique_ptr<VirtualTest> test = MakeVirtualTest(spec.test.name);
+  if (!test) return "";
+  for (const MetricInfo& info : test->MetricInfos()) {
+    if (info.name == metric) return info.unit;
+  }
+  return "";
 }
 
 std::string Mm(const Stat& s) {

@@ -37,6 +37,19 @@ std::string MetricColumn(const std::string& metric, const std::string& unit);
 std::string UniqueColumn(const std::string& name, const std::string& kind,
                          std::set<std::string>& used);
 
+// How a person reads a metric in a plot or table: its unit with the factor from SI. Lengths in
+// mm ("m" -> "mm", "m/cycle" -> "mm/cycle", a factor of 1000), pressures in kPa, a ratio ("1")
+// or a count ("") without a unit, anything else as the test declares it.
+struct ShownUnit {
+  std::string unit;     // "" : none
+  double factor = 1.0;  // shown = factor × SI value
+  // "rut [mm]", "value" (no unit).
+  std::string Label(const std::string& name) const { return unit.empty() ? name : name + " [" + unit + "]"; }
+};
+ShownUnit ShownUnitOf(const std::string& si_unit);
+// The unit of `metric` as `spec`'s test declares it (MetricInfos), "" when unknown.
+std::string MetricUnit(const StudySpec& spec, const std::string& metric);
+
 // "14.2 ± 0.4" (metres shown in millimetres), "-" when missing.
 std::string Mm(const Stat& s);
 // "33 ± 4" (a fraction shown in percent), "-" when missing.

@@ -8,12 +8,11 @@
 #include <limits>
 #include <stdexcept>
 
-#include "reports/cyclic_table.h"
+#include "reports/cyclic_plots.h"
 #include "reports/gradation_curves.h"
 #include "reports/plots/chart.h"
-#include "reports/plots/specimen_render.h"
-#include "study/store/frame_file.h"
 #include "reports/record_stats.h"
+#include "reports/reference_designs.h"
 
 namespace interlock {
 namespace {
@@ -54,47 +53,71 @@ std::string MetricOf(const StudySpec& spec) {
   return spec.objective ? spec.objective->metric : "";
 }
 
+// The label of a confirmation-phase evaluation beside its marker: the reference's name, or
+// "candidate".
+std::string ConfirmationName(const StudySpec& spec, const EvaluationRecord& e) {
+  const std::string name = CaseLabel(spec, e, false);
+  return ReferenceNameOf(e).empty() && e.phase != "reference" ? "candidate " + std::to_string(e.index) : name;
+}
+
 void Convergence(const ResultStore& store, const StudySpec& spec, const std::string& dir,
                  ReportFiles& files) {
   const std::string metric = MetricOf(spec);
   if (metric.empty() || spec.kind == StudyKind::kSingle) return;
   const bool maximize = spec.objective && spec.objective->sense == ObjectiveSense::kMaximize &&
                         spec.kind != StudyKind::kCalibrate;
-  Series all{"each evaluation", {}, {}, PaletteColor(0), false, true};
-  Series best{spec.kind == StudyKind::kCalibrate ? "closest to the target so far" : "best so far",
-              {}, {}, PaletteColor(1), true, false};
-  Series confirmed{"confirmation fidelity", {}, {}, PaletteColor(2), false, true};
+  const report_stats::ShownUnit unit = report_stats::ShownUnitOf(report_stats::MetricUnit(spec, metric));
+  Series all("each evaluation", {}, {}, PaletteColor(0), false, true);
+  Series best(spec.kind == StudyKind::kCalibrate ? "closest to the target so far" : "best so far",
+              {}, {}, PaletteColor(1), true, false);
+  Series confirmed("confirmation fidelity", {}, {}, PaletteColor(2), false, true);
+  Series failed("failed (drawn on the axis)", {}, {}, {0.8, 0.1, 0.1}, false, true);
+  Series skipped("skipped: a constraint (not run)", {}, {}, {0.55, 0.55, 0.55}, false, true);
+  failed.cross = true;
+  skipped.hollow = true;
   // Higher is better: the value itself, its negative, or (calibration) minus the miss.
   const auto score = [&](double v) {
     if (spec.kind == StudyKind::kCalibrate) return -std::abs(v - spec.calibrate.target);
     return maximize ? v : -v;
   };
+  Chart chart;
   double best_value = std::numeric_limits<double>::quiet_NaN();
   for (const EvaluationRecord& e : store.evaluations()) {
-    if (e.status != EvaluationStatus::kOk) continue;
-    const double v = report_stats::Of(e, metric).mean;
-    if (IsConfirmationPhase(e.phase)) {
-      confirmed.x.push_back(static_cast<double>(e.index));
-      confirmed.y.push_back(e.objective);
+    const auto x = static_cast<double>(e.index);
+    if (e.status != EvaluationStatus::kOk) {
+      (e.status == EvaluationStatus::kSkipped ? skipped : failed).x.push_back(x);
       continue;
     }
-    all.x.push_back(static_cast<double>(e.index));
+    const double v = unit.factor * report_stats::Of(e, metric).mean;
+    if (IsConfirmationPhase(e.phase)) {
+      confirmed.x.push_back(x);
+      confirmed.y.push_back(unit.factor * e.objective);
+      chart.point_labels.push_back({x, unit.factor * e.objective, ConfirmationName(spec, e)});
+      continue;
+    }
+    all.x.push_back(x);
     all.y.push_back(v);
     if (std::isnan(best_value) || score(v) > score(best_value)) best_value = v;
-    best.x.push_back(static_cast<double>(e.index));
+    best.x.push_back(x);
     best.y.push_back(best_value);
   }
   if (all.x.empty()) return;
-  Chart chart;
+  // Failed and skipped evaluations have no value: markers along the bottom of the plotted range.
+  double floor = all.y.front();
+  for (double v : all.y) floor = std::min(floor, v);
+  for (double v : confirmed.y) floor = std::min(floor, v);
+  for (Series* s : {&failed, &skipped}) s->y.assign(s->x.size(), floor);
   chart.title = fmt::format("{}: {} against evaluation", spec.name, metric);
   chart.x_label = "evaluation (store index)";
-  chart.y_label = metric + " (SI units)";
+  chart.y_label = unit.Label(metric);
   chart.series = {all, best};
-  if (!confirmed.x.empty()) chart.series.push_back(confirmed);
+  for (Series* s : {&confirmed, &failed, &skipped}) {
+    if (!s->x.empty()) chart.series.push_back(*s);
+  }
   if (spec.kind == StudyKind::kCalibrate && best.x.size() > 0) {
-    chart.series.push_back({"target", {best.x.front(), best.x.back()},
-                            {spec.calibrate.target, spec.calibrate.target}, PaletteColor(7), true,
-                            false, true});
+    const double target = unit.factor * spec.calibrate.target;
+    chart.series.push_back(Series("target", {best.x.front(), best.x.back()}, {target, target},
+                                  PaletteColor(7), true, false, true));
   }
   Write(chart, dir + "/convergence.svg", files);
 }
@@ -105,137 +128,31 @@ void DesignPoints(const ResultStore& store, const StudySpec& spec, const std::st
   if (spec.design.variables.size() < 2 || metric.empty()) return;
   std::vector<std::string> names;
   for (const VariableSpec& v : spec.design.variables) names.push_back(v.name);
+  const report_stats::ShownUnit unit = report_stats::ShownUnitOf(report_stats::MetricUnit(spec, metric));
   std::vector<std::vector<double>> points;
   std::vector<double> values;
   for (const EvaluationRecord& e : store.evaluations()) {
     if (IsConfirmationPhase(e.phase) || e.point.size() != names.size()) continue;
     points.push_back(e.point);
-    values.push_back(e.status == EvaluationStatus::kOk ? report_stats::Of(e, metric).mean
-                                                        : std::numeric_limits<double>::quiet_NaN());
+    values.push_back(e.status == EvaluationStatus::kOk
+                         ? unit.factor * report_stats::Of(e, metric).mean
+                         : std::numeric_limits<double>::quiet_NaN());
   }
   if (points.empty()) return;
+  // The best design and the references, ringed and named in every panel.
+  std::vector<plots::ScatterMark> marks;
+  for (const NamedDesign& d : ReportedDesigns(store, spec)) {
+    marks.push_back({d.record->point, d.best ? "best" : d.label});
+  }
   const std::string path = dir + "/design_points.svg";
   try {
-    plots::WriteScatterMatrixSvg(names, points, values, metric,
+    plots::WriteScatterMatrixSvg(names, points, values, unit.Label(metric),
                                  fmt::format("{}: design points coloured by {}", spec.name, metric),
-                                 path);
+                                 path, marks);
   } catch (const std::runtime_error& e) {
     throw StoreError(e.what());
   }
   files.files.push_back(path);
-}
-
-void CyclicPlots(const ResultStore& store, const StudySpec& spec, const std::string& dir,
-                 ReportFiles& files) {
-  // Best first, at most 8 cases, so that the chart stays legible.
-  std::vector<const EvaluationRecord*> ok;
-  for (const EvaluationRecord& e : store.evaluations()) {
-    if (e.status == EvaluationStatus::kOk && FirstOk(e)) ok.push_back(&e);
-  }
-  if (ok.empty()) return;
-  const bool maximize = spec.objective && spec.objective->sense == ObjectiveSense::kMaximize;
-  if (spec.objective) {
-    std::stable_sort(ok.begin(), ok.end(), [&](auto* a, auto* b) {
-      return maximize ? a->objective > b->objective : a->objective < b->objective;
-    });
-  }
-  if (ok.size() > 8) ok.resize(8);
-  // The thesis's 500-cycle ruts only where the curves come near 500 cycles: beside a
-  // 10-cycle curve they would squeeze it into the axis.
-  double longest = 0.0;
-  for (const EvaluationRecord* e : ok) {
-    if (const TimeSeries* s = FindSeries(*FirstOk(*e), "rut_vs_cycle"); s && !s->x.empty()) {
-      longest = std::max(longest, s->x.back());
-    }
-  }
-  const bool show_thesis = longest >= 250.0;
-  Chart chart;
-  chart.title = fmt::format("{}: rut against load cycles (first replicate)", spec.name);
-  chart.x_label = "cycle";
-  chart.y_label = "rut [mm]";
-  chart.y_from_zero = true;
-  int colour = 0;
-  for (const EvaluationRecord* e : ok) {
-    const ReplicateResult* r = FirstOk(*e);
-    const std::string label = ShortPoint(spec, *e) + (IsConfirmationPhase(e->phase) ? " confirm" : "");
-    for (const auto& [name, dashed] : {std::pair{"rut_vs_cycle", false},
-                                       std::pair{"rut_unstabilized_vs_cycle", true}}) {
-      const TimeSeries* s = FindSeries(*r, name);
-      if (!s) continue;
-      Series line{dashed ? "" : label, s->x, {}, PaletteColor(colour), true, false, dashed};
-      for (double y : s->y) line.y.push_back(1e3 * y);
-      chart.series.push_back(line);
-    }
-    const ThesisCyclicResult* t = ThesisCaseOf(spec, *e);
-    if (t && show_thesis) {
-      chart.series.push_back({fmt::format("thesis {} at 500 (with / without)", t->name),
-                              {500.0, 500.0}, {1e3 * t->rut_stabilized, 1e3 * t->rut_unstabilized},
-                              PaletteColor(colour), false, true});
-    }
-    ++colour;
-  }
-  chart.series.push_back({"dashed: unstabilized twin", {}, {}, {0.3, 0.3, 0.3}, true, false, true});
-  Write(chart, dir + "/rut_vs_cycles.svg", files);
-
-  // Porosity profile of the best evaluation.
-  const EvaluationRecord* best =
-      store.best_index() >= 0 ? &store.evaluations().at(static_cast<std::size_t>(store.best_index())) : ok.front();
-  if (const ReplicateResult* r = FirstOk(*best)) {
-    Chart p;
-    p.title = fmt::format("{}: porosity against height, evaluation {}", spec.name, best->index);
-    p.x_label = "porosity [-]";
-    p.y_label = "height above the subgrade [m]";
-    int c = 0;
-    for (const char* name : {"porosity_profile_first", "porosity_profile_last"}) {
-      if (const TimeSeries* s = FindSeries(*r, name)) {
-        p.series.push_back({std::string(name) == "porosity_profile_first" ? "after cycle 1" : "after the last cycle",
-                            s->y, s->x, PaletteColor(c++), true, true});
-      }
-    }
-    if (!p.series.empty()) Write(p, dir + "/porosity_profile.svg", files);
-  }
-}
-
-// Still renders of the latest frame of each run that exported frames (DIR/specimens/frames-*.h5,
-// beside the store), at most four runs, stabilized ones first.
-void Renders(const ResultStore& store, const std::string& dir, ReportFiles& files) {
-  namespace fs = std::filesystem;
-  const fs::path specimens = fs::path(store.path()).parent_path() / "specimens";
-  std::error_code ec;
-  if (!fs::is_directory(specimens, ec)) return;
-  std::vector<fs::path> found;
-  for (const auto& entry : fs::directory_iterator(specimens, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("frames-", 0) == 0 && entry.path().extension() == ".h5") found.push_back(entry.path());
-  }
-  std::sort(found.begin(), found.end(), [](const fs::path& a, const fs::path& b) {
-    const bool sa = a.string().find("-stabilized") != std::string::npos;
-    const bool sb = b.string().find("-stabilized") != std::string::npos;
-    return sa != sb ? sa : a < b;
-  });
-  if (found.size() > 4) found.resize(4);
-  for (const fs::path& h5 : found) {
-    std::vector<Frame> frames;
-    try {
-      frames = ReadFrames(h5.string());
-    } catch (const StoreError&) {
-      continue;  // still being written, or not a frame file
-    }
-    if (frames.empty()) continue;
-    const Frame& last = frames.back();
-    const std::string stem = h5.stem().string();
-    try {
-      const std::string section = dir + "/" + stem + "-section.png";
-      plots::RenderCrossSectionPng(last, stem, section);
-      files.files.push_back(section);
-      const std::string grid = dir + "/" + stem + "-geogrid.png";
-      if (plots::RenderGeogridPng(last, stem + ": geogrid bonds", grid)) files.files.push_back(grid);
-    } catch (const std::runtime_error& e) {
-      throw StoreError(e.what());
-    }
-    const fs::path xdmf = fs::path(h5).replace_extension(".xdmf");
-    if (fs::exists(xdmf, ec)) files.files.push_back(xdmf.string());
-  }
 }
 
 void RibPlots(const ResultStore& store, const StudySpec& spec, const std::string& dir,
@@ -307,8 +224,7 @@ void WriteStudyPlots(const ResultStore& store, const StudySpec& spec, const std:
   DesignPoints(store, spec, directory, files);
   if (spec.test.name == "cyclic_plate") {
     WriteGradationCurves(store, spec, directory, files);
-    CyclicPlots(store, spec, directory, files);
-    Renders(store, directory, files);
+    WriteCyclicPlots(store, spec, directory, files);
   }
   if (spec.test.name == "rib_tensile") RibPlots(store, spec, directory, files);
   if (spec.test.name == "angle_of_repose") ReposePlots(store, spec, directory, files);

@@ -285,11 +285,14 @@ void DrawSeries(cairo_t* cr, const PlotArea& f, const Series& s) {
 }  // namespace
 
 void WriteSvg(const Chart& chart, const std::string& path) {
-  Canvas canvas(path, chart.width, chart.height);
+  int entries = 0;
+  for (const Series& s : chart.series) entries += !s.label.empty();
+  const bool legend = entries > 0 && chart.legend_width > 0;
+  const bool below = legend && chart.legend_below;
+  const double right_margin = legend && !below ? chart.legend_width : 30.0;
+  const double legend_height = below ? 18.0 * entries + 10.0 : 0.0;
+  Canvas canvas(path, chart.width, chart.height + legend_height);
   cairo_t* cr = canvas.cr.get();
-  bool legend = false;
-  for (const Series& s : chart.series) legend = legend || !s.label.empty();
-  const double right_margin = legend && chart.legend_width > 0 ? chart.legend_width : 30.0;
   PlotArea f{80.0, 40.0, chart.width - right_margin, chart.height - 60.0, {}, {}, {}, {}};
   f.x_log = chart.x_log;
   auto add_x = [&](double v) {
@@ -332,27 +335,28 @@ void WriteSvg(const Chart& chart, const std::string& path) {
     if (std::isfinite(l.x) && std::isfinite(l.y)) Text(cr, l.text, f.Px(l.x) + 6, f.Py(l.y) - 4, 0.0, 1.0, 10.0);
   }
   cairo_restore(cr);
-  // Legend to the right of the plot.
-  double ly = f.top + 4;
+  // Legend to the right of the plot, or under it (its entries from the plot's left edge).
+  double ly = below ? f.bottom + 56 : f.top + 4;
+  const double lx = below ? f.left - 12 : f.right;
   for (const Series& s : chart.series) {
-    if (s.label.empty() || chart.legend_width <= 0) continue;
+    if (s.label.empty() || !legend) continue;
     if (!s.band_lo.empty()) {
       cairo_set_source_rgba(cr, s.color.r, s.color.g, s.color.b, 0.18);
-      cairo_rectangle(cr, f.right + 12, ly, 24, 12);
+      cairo_rectangle(cr, lx + 12, ly, 24, 12);
       cairo_fill(cr);
     }
     SetColor(cr, s.color);
     cairo_set_line_width(cr, s.width);
     cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0.0);
     if (s.line) {
-      cairo_move_to(cr, f.right + 12, ly + 6);
-      cairo_line_to(cr, f.right + 36, ly + 6);
+      cairo_move_to(cr, lx + 12, ly + 6);
+      cairo_line_to(cr, lx + 36, ly + 6);
       cairo_stroke(cr);
     }
     cairo_set_dash(cr, dash, 0, 0.0);
-    if (s.markers) DrawMarker(cr, s, f.right + 24, ly + 6);
+    if (s.markers) DrawMarker(cr, s, lx + 24, ly + 6);
     SetColor(cr, {0.1, 0.1, 0.1});
-    Text(cr, s.label, f.right + 42, ly + 6, 0.0, 0.5, 11.0);
+    Text(cr, s.label, lx + 42, ly + 6, 0.0, 0.5, 11.0);
     ly += 18;
   }
   canvas.Finish();
@@ -361,7 +365,8 @@ void WriteSvg(const Chart& chart, const std::string& path) {
 void WriteScatterMatrixSvg(const std::vector<std::string>& names,
                            const std::vector<std::vector<double>>& points,
                            const std::vector<double>& values, const std::string& value_label,
-                           const std::string& title, const std::string& path) {
+                           const std::string& title, const std::string& path,
+                           const std::vector<ScatterMark>& marks) {
   const std::size_t d = names.size();
   const std::size_t pairs = d < 2 ? 1 : d * (d - 1) / 2;
   const std::size_t columns = std::min<std::size_t>(pairs, 3);
@@ -387,6 +392,11 @@ void WriteScatterMatrixSvg(const std::vector<std::string>& names,
         f.x.Add(p[i]);
         f.y.Add(d == 1 ? 0.0 : p[yi]);
       }
+      for (const ScatterMark& m : marks) {
+        if (m.point.size() != d) continue;
+        f.x.Add(m.point[i]);
+        f.y.Add(d == 1 ? 0.0 : m.point[yi]);
+      }
       f.Prepare();
       SetColor(cr, {0.1, 0.1, 0.1});
       f.DrawAxes(cr, names[i], d == 1 ? "" : names[yi], 10.0);
@@ -405,6 +415,16 @@ void WriteScatterMatrixSvg(const std::vector<std::string>& names,
           cairo_line_to(cr, px + 4, py - 4);
           cairo_stroke(cr);
         }
+      }
+      for (const ScatterMark& m : marks) {
+        if (m.point.size() != d) continue;
+        const double px = f.Px(m.point[i]), py = f.Py(d == 1 ? 0.0 : m.point[yi]);
+        cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
+        cairo_set_line_width(cr, 1.8);
+        cairo_new_sub_path(cr);
+        cairo_arc(cr, px, py, 8.0, 0, 2 * M_PI);
+        cairo_stroke(cr);
+        Text(cr, m.label, px + 10, py - 6, 0.0, 1.0, 10.0);
       }
       if (d == 1) break;
     }

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace interlock::plots {
@@ -19,6 +20,12 @@ struct Rgb {
 };
 
 struct Series {
+  Series() = default;
+  Series(std::string label_, std::vector<double> x_, std::vector<double> y_, Rgb color_,
+         bool line_ = true, bool markers_ = false, bool dashed_ = false)
+      : label(std::move(label_)), x(std::move(x_)), y(std::move(y_)), color(color_), line(line_),
+        markers(markers_), dashed(dashed_) {}
+
   std::string label;   // legend entry ("" : none)
   std::vector<double> x, y;
   Rgb color;
@@ -59,6 +66,8 @@ struct Chart {
   // Fixed y range (both finite: used as is, no "nice" widening); NaN: from the data.
   double y_min = std::nan(""), y_max = std::nan("");
   double legend_width = 250.0;           // [px] right of the plot for the legend; 0: none
+  bool legend_below = false;             // the legend under the plot, the plot full width
+                                         // (long entries: a design's variables by name)
   std::vector<VerticalLine> vertical_lines;
   std::vector<PointLabel> point_labels;
 };
@@ -75,10 +84,17 @@ void WriteSvg(const Chart& chart, const std::string& path);
 // coloured by `values` on viridis (lowest dark, highest yellow), one panel per pair of
 // variables, with a colour bar labelled `value_label`. Designs with a NaN value are drawn as
 // grey crosses (not run, failed).
+// `marks`: points ringed in black and labelled in every panel (the best design, the
+// references). `value_label` names the colour bar with its unit ("rut [mm]").
+struct ScatterMark {
+  std::vector<double> point;
+  std::string label;
+};
 void WriteScatterMatrixSvg(const std::vector<std::string>& names,
                            const std::vector<std::vector<double>>& points,
                            const std::vector<double>& values, const std::string& value_label,
-                           const std::string& title, const std::string& path);
+                           const std::string& title, const std::string& path,
+                           const std::vector<ScatterMark>& marks = {});
 
 // Axis ticks at "nice" numbers (1, 2, 5 × 10^k) covering [lo, hi]: Heckbert, Graphics Gems
 // (1990), "Nice numbers for graph labels".

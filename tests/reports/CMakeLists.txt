@@ -3,6 +3,7 @@
 add_executable(report_tests
   chart_test.cc
   csv_tables_test.cc
+  cyclic_plots_test.cc
   cyclic_table_test.cc
   fidelity_check_test.cc
   gradation_curves_test.cc
