@@ -13,6 +13,7 @@ add_library(interlock_reports
   html_report.cc
   html_table.cc
   markdown_html.cc
+  extrapolation.cc
   headline.cc
   reference_designs.cc
   gradation_curves.cc

@@ -1,5 +1,6 @@
 #include "reports/cyclic_table.h"
 
+#include "reports/extrapolation.h"
 #include "reports/record_stats.h"
 
 #include <fmt/format.h>
@@ -122,12 +123,14 @@ void WriteCyclicTable(const ResultStore& store, const StudySpec& spec, const std
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
       "\n",
       store.study_name(), product);
-  csv << "evaluation,case,dmax_over_rib,coarse_diameter,size_ratio,fines_mass_fraction,cycles,"
-         "replicates,rut,rut_se,rut_unstabilized,rut_unstabilized_se,geogrid_benefit,"
-         "rut_power_extrapolated,rut_unstabilized_power_extrapolated,"
-         "geogrid_benefit_extrapolated,thesis_rut,thesis_rut_unstabilized,layer_porosity,"
-         "layer_porosity_unstabilized,rut_cycle_1,rut_cycle_100,rut_slope_late,resilient_rebound,"
-         "shakedown_range\n";
+  // Columns in SI units, the unit in the name (as evaluations.csv and optimization.csv).
+  csv << "evaluation,case,dmax_over_rib,coarse_diameter_m,size_ratio,fines_mass_fraction,cycles,"
+         "replicates,rut_m,rut_se_m,rut_unstabilized_m,rut_unstabilized_se_m,geogrid_benefit,"
+         "rut_power_extrapolated_m,rut_unstabilized_power_extrapolated_m,"
+         "geogrid_benefit_extrapolated,thesis_rut_m,thesis_rut_unstabilized_m,layer_porosity,"
+         "layer_porosity_unstabilized,rut_cycle_1_m,rut_cycle_100_m,rut_slope_late_m_per_cycle,"
+         "resilient_rebound_m,shakedown_range\n";
+  bool any_withheld = false;
   for (const EvaluationRecord& e : store.evaluations()) {
     // What each evaluation ran with, from its resolved options (no default repeated here).
     const double dmax_over_rib = Number(spec, e, "/dmax_over_rib");
@@ -142,6 +145,20 @@ void WriteCyclicTable(const ResultStore& store, const StudySpec& spec, const std
     const Stat rut_x = Of(e, "rut_power_extrapolated");
     const Stat bare_x = Of(e, "rut_unstabilized_power_extrapolated");
     const Stat benefit_x = Of(e, "geogrid_benefit_extrapolated");
+    // An extrapolation shown only where its fit holds (reports/extrapolation.h); the CSV keeps
+    // the figure.
+    const double thickness = Number(spec, e, "/layer_thickness");
+    const bool rut_x_shown = ExtrapolationShown(rut_x.mean, Of(e, "rut_power_r2").mean, thickness);
+    const bool bare_x_shown =
+        ExtrapolationShown(bare_x.mean, Of(e, "rut_unstabilized_power_r2").mean, thickness);
+    const auto withheld = [&](const Stat& s, bool shown, bool percent) {
+      if (!std::isfinite(s.mean)) return std::string("-");
+      if (!shown) {
+        any_withheld = true;
+        return std::string("—¹");
+      }
+      return percent ? Percent(s) : Mm(s);
+    };
     const std::string name = thesis ? thesis->name : fmt::format("#{}", e.index);
     std::string t_rut = "-", t_bare = "-", t_benefit = "-";
     if (thesis) {
@@ -157,8 +174,10 @@ void WriteCyclicTable(const ResultStore& store, const StudySpec& spec, const std
                       name, Figure(dmax_over_rib), 1e3 * dmax.mean, Figure(size_ratio),
                       Figure(fines), Fraction(porosity),
                       Fraction(bare_porosity), cycles.mean, rut.n,
-                      Mm(rut), Mm(bare), Percent(benefit), Mm(rut_x), Mm(bare_x),
-                      Percent(benefit_x), t_rut, t_bare, t_benefit);
+                      Mm(rut), Mm(bare), Percent(benefit), withheld(rut_x, rut_x_shown, false),
+                      withheld(bare_x, bare_x_shown, false),
+                      withheld(benefit_x, rut_x_shown && bare_x_shown, true), t_rut, t_bare,
+                      t_benefit);
     md << fmt::format(" {} | {} | {} | {} | {} |\n", Mm(rut_1), Mm(rut_100), SmallMm(slope),
                       SmallMm(rebound), range);
     csv << fmt::format("{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{:.17g},{:.17g},"
@@ -172,6 +191,7 @@ void WriteCyclicTable(const ResultStore& store, const StudySpec& spec, const std
     csv << fmt::format(",{},{},{},{},{}\n", Csv(rut_1.mean), Csv(rut_100.mean), Csv(slope.mean),
                        Csv(rebound.mean), range == "-" ? "" : range);
   }
+  if (any_withheld) md << fmt::format("\n¹ {}; the figure is in cyclic.csv.\n", kExtrapolationFootnote);
   md.close();
   csv.close();
   if (!md || !csv) throw StoreError("writing '" + md_path + "' failed (disk full?)");

@@ -14,13 +14,6 @@
 
 namespace interlock {
 
-bool ExtrapolationShown(double rut, double r_squared, double layer_thickness) {
-  if (!std::isfinite(rut)) return false;
-  if (std::isfinite(layer_thickness) && rut > layer_thickness) return false;
-  if (std::isfinite(r_squared) && r_squared < kMinExtrapolationR2) return false;
-  return true;
-}
-
 namespace {
 
 using html::Escape;
@@ -127,9 +120,7 @@ std::string CyclicOptimizeHtml(const ResultStore& store, const StudySpec& spec) 
       "gradation). Thesis: Peralta (2016) §5.3.3. Extrapolated: a power-law fit a·N^b of the "
       "run's own rut curve, an extrapolation, not a run.{}</p>\n",
       IsConfirmationPhase(best.phase) ? "confirmation" : "screening",
-      footnote ? fmt::format(" ¹ Not shown: the fit does not hold there (R² below {} or a rut "
-                             "beyond the layer thickness).", kMinExtrapolationR2)
-               : "");
+      footnote ? fmt::format(" ¹ {}.", kExtrapolationFootnote) : "");
   return out;
 }
 

@@ -7,11 +7,12 @@
 //  - sweep: the metric against the swept variable(s), a small table;
 // and the study's status (finished, or running / interrupted; how many evaluations failed or
 // were skipped). Extrapolated ruts are labelled as such and shown only where the fit holds
-// (ExtrapolationShown).
+// (reports/extrapolation.h).
 #pragma once
 
 #include <string>
 
+#include "reports/extrapolation.h"
 #include "study/config/study_spec.h"
 #include "study/store/result_store.h"
 
@@ -19,13 +20,5 @@ namespace interlock {
 
 // The headline as an HTML <section id="headline"> (escaped, self-contained).
 std::string HeadlineHtml(const ResultStore& store, const StudySpec* spec);
-
-// Whether an extrapolated rut is a figure to show: finite, within the layer (a rut larger than
-// the layer thickness is no rut of this layer) and from a fit with R² ≥ 0.9 (below that the
-// power law does not describe the curve it extends). NaN thickness or R²: that check is skipped.
-bool ExtrapolationShown(double rut, double r_squared, double layer_thickness);
-
-// The minimum R² an extrapolated figure needs to be shown.
-inline constexpr double kMinExtrapolationR2 = 0.9;
 
 }  // namespace interlock

@@ -152,5 +152,39 @@ TEST(OptimizationReport, FlagsADesignStillInIncrementalCollapse) {
   std::filesystem::remove_all(dir);
 }
 
+// Every length column of cyclic.csv names its unit (SI, as evaluations.csv); an extrapolated rut
+// deeper than the layer is withheld in cyclic.md with the footnote, kept in the CSV.
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(CyclicTable, CsvColumnsCarryTheirUnitAndAnExtrapolationBeyondTheLayerIsWithheld) {
+  EvaluationRecord record = Bm50Record(
+      R"({"dmax_over_rib":0.5,"size_ratio":2.1,"fines_mass_fraction":0.4,)"
+      R"("geogrid":{"product":"TX190L"},"cycles":30,"layer_thickness":0.15})");
+  for (ReplicateResult& rep : record.replicates) {
+    rep.metrics["rut_power_extrapolated"] = 0.4;  // 400 mm in a 150 mm layer
+    rep.metrics["rut_power_r2"] = 0.99;
+    rep.metrics["rut_unstabilized_power_extrapolated"] = 0.05;
+    rep.metrics["rut_unstabilized_power_r2"] = 0.97;
+    rep.metrics["geogrid_benefit_extrapolated"] = -7.0;  // from the withheld rut: withheld too
+  }
+  const std::string dir = StoreWith("cyclic-units", kBm50Config, std::move(record));
+  const auto store = ResultStore::OpenReadOnly(dir);
+  WriteReportTables(*store, dir + "/report");
+  const std::string csv = dir + "/report/cyclic.csv";
+  EXPECT_TRUE(Contains(csv, "evaluation,case,dmax_over_rib,coarse_diameter_m,size_ratio,"));
+  EXPECT_TRUE(Contains(csv, ",rut_m,rut_se_m,rut_unstabilized_m,rut_unstabilized_se_m,"));
+  EXPECT_TRUE(Contains(csv, ",rut_slope_late_m_per_cycle,resilient_rebound_m,shakedown_range\n"));
+  EXPECT_TRUE(Contains(csv, ",0.40000000000000002,0.050000000000000003,-7,"));  // kept, full precision
+  const std::string md = dir + "/report/cyclic.md";
+  EXPECT_TRUE(Contains(md, "| —¹ | 50.0 ± 0.0 | —¹ |")) << Slurp(md);
+  EXPECT_TRUE(Contains(md, "¹ not shown: the power-law fit does not hold there"));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace interlock

@@ -44,7 +44,7 @@ TEST(Headline, CyclicOptimizationAnswersWithTheBestGradationBesideTheReference) 
   EXPECT_NE(html.find("<td>9 / 15</td>"), std::string::npos);  // Giroud & Han with / without
   // 0.5 m extrapolated rut in a 0.15 m layer: withheld with the footnote; 50 mm shown.
   EXPECT_NE(html.find("<td>—¹ / 50</td>"), std::string::npos) << html;
-  EXPECT_NE(html.find("¹ Not shown"), std::string::npos);
+  EXPECT_NE(html.find("¹ not shown: the power-law fit does not hold there"), std::string::npos);
   EXPECT_NE(html.find("Status: <b>finished</b>; 4 evaluations, 1 failed, 0 skipped"),
             std::string::npos) << html;
   std::filesystem::remove_all(dir);
