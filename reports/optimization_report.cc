@@ -72,6 +72,15 @@ const std::string& ObjectiveMetric(const StudySpec& spec, bool confirmation) {
   return spec.objective ? spec.objective->metric : none;
 }
 
+// The objective as a person reads it: a length in mm, a pressure in kPa (record_stats.h); the
+// CSV keeps SI.
+report_stats::ShownUnit ObjectiveUnit(const StudySpec& spec, bool confirmation) {
+  return report_stats::ShownUnitOf(report_stats::MetricUnit(spec, ObjectiveMetric(spec, confirmation)));
+}
+std::string ObjectiveHeader(const StudySpec& spec, bool confirmation) {
+  return ObjectiveUnit(spec, confirmation).Label(ObjectiveMetric(spec, confirmation));
+}
+
 // Gradation in millimetres from the design point (cyclic studies): "Dmax 30.0 / Dmin 14.3 mm,
 // 40 % fines".
 std::string GradationText(const StudySpec& spec, const EvaluationRecord& e) {
@@ -184,9 +193,11 @@ std::string BestDesignLine(const ResultStore& store, const StudySpec& spec) {
   if (best < 0) return "";
   const EvaluationRecord& e = store.evaluations().at(static_cast<std::size_t>(best));
   const bool confirmed = IsConfirmationPhase(e.phase);
-  const std::string metric = ObjectiveMetric(spec, confirmed);
-  std::string line = fmt::format("{} -> {} = {:.4g} ± {:.2g} ({})", PointText(spec, e.point), metric,
-                                 e.objective, e.std_error, FidelityText(store, spec, confirmed));
+  const report_stats::ShownUnit unit = ObjectiveUnit(spec, confirmed);
+  std::string line = fmt::format("{} -> {} = {:.4g} ± {:.2g}{} ({})", PointText(spec, e.point),
+                                 ObjectiveMetric(spec, confirmed), unit.factor * e.objective,
+                                 unit.factor * e.std_error, unit.unit.empty() ? "" : " " + unit.unit,
+                                 FidelityText(store, spec, confirmed));
   if (const std::string g = GradationText(spec, e); !g.empty()) line += "; " + g;
   return line;
 }
@@ -217,8 +228,11 @@ void AddBest(std::string& md, const ResultStore& store, const StudySpec& spec,
   } else {
     const bool confirmed = IsConfirmationPhase(best->phase);
     Add(md, "Evaluation {} ({}): {}\n\n", best->index, FidelityText(store, spec, confirmed), PointText(spec, best->point));
-    Add(md, "- {} = {:.6g} ± {:.3g} (standard error over {} replicate(s))\n", ObjectiveMetric(spec, confirmed),
-        best->objective, best->std_error, best->replicates.size());
+    const report_stats::ShownUnit unit = ObjectiveUnit(spec, confirmed);
+    Add(md, "- {} = {:.4g} ± {:.2g}{} (standard error over {} replicate(s))\n",
+        ObjectiveMetric(spec, confirmed), unit.factor * best->objective,
+        unit.factor * best->std_error, unit.unit.empty() ? "" : " " + unit.unit,
+        best->replicates.size());
     if (cyclic) {
       Add(md, "- gradation: {}\n", GradationText(spec, *best));
       Add(md, "- rut with the geogrid: {} mm; without (same gradation, same lower lifts): {} mm; "
@@ -246,15 +260,16 @@ void AddConfirmed(std::string& md, const ResultStore& store, const StudySpec& sp
   }
   if (!confirmed.empty()) {
     Add(md, "\n## Confirmed and reference designs ({})\n\n", FidelityText(store, spec, true));
+    const report_stats::ShownUnit unit = ObjectiveUnit(spec, true);
     Add(md, "| evaluation | design | point | {} | status |{}\n|---|---|---|---|---|{}\n",
-        ObjectiveMetric(spec, true),
+        ObjectiveHeader(spec, true),
         cyclic ? " rut [mm] | rut without geogrid [mm] | thesis with / without [mm] | Giroud-Han with / without [mm] | flag |" : "",
         cyclic ? "---|---|---|---|---|" : "");
     for (const EvaluationRecord* r : confirmed) {
       std::string name = ReferenceName(spec, *r);
       if (r->phase == "confirm") name = name.empty() ? "candidate" : "candidate, " + name;
-      Add(md, "| {} | {} | {} | {:.5g} ± {:.2g} | {} |", r->index, name.empty() ? r->phase : name,
-          PointText(spec, r->point), r->objective, r->std_error,
+      Add(md, "| {} | {} | {} | {:.4g} ± {:.2g} | {} |", r->index, name.empty() ? r->phase : name,
+          PointText(spec, r->point), unit.factor * r->objective, unit.factor * r->std_error,
           r->status == EvaluationStatus::kOk ? "ok" : r->message);
       if (cyclic) {
         const ThesisCyclicResult* t = ThesisOf(spec, *r);
@@ -281,8 +296,8 @@ void AddConfirmed(std::string& md, const ResultStore& store, const StudySpec& sp
             "confirmation fidelity**: {:.5g} ± {:.2g} against {:.5g} ± {:.2g} ({}). The "
             "screening's ranking did not hold for it: screen with more cycles or replicates, or "
             "confirm more designs.\n",
-            name.empty() ? "design" : name, r->index, r->objective, r->std_error, best->objective,
-            best->std_error,
+            name.empty() ? "design" : name, r->index, unit.factor * r->objective,
+            unit.factor * r->std_error, unit.factor * best->objective, unit.factor * best->std_error,
             se > 0.0 ? fmt::format("a difference of {:.1f} standard errors{}",
                                    std::abs(r->objective - best->objective) / se,
                                    std::abs(r->objective - best->objective) < 2.0 * se
@@ -307,14 +322,16 @@ void AddScreened(std::string& md, const ResultStore& store, const StudySpec& spe
     return ao && Minimized(spec, *a) < Minimized(spec, *b);
   });
   Add(md, "\n## Screened designs, best first ({})\n\n", FidelityText(store, spec, false));
+  const report_stats::ShownUnit unit = ObjectiveUnit(spec, false);
   Add(md, "| rank | evaluation | phase | point | {} | status |{}\n|---|---|---|---|---|---|{}\n",
-      ObjectiveMetric(spec, false), cyclic ? " rut [mm] | rut without [mm] | particles | flag |" : "",
+      ObjectiveHeader(spec, false), cyclic ? " rut [mm] | rut without [mm] | particles | flag |" : "",
       cyclic ? "---|---|---|---|" : "");
   int rank = 0;
   for (const EvaluationRecord* r : screened) {
     const bool ok = r->status == EvaluationStatus::kOk;
     Add(md, "| {} | {} | {} | {} | {} | {} |", ok ? std::to_string(++rank) : "-", r->index, r->phase,
-        PointText(spec, r->point), ok ? fmt::format("{:.5g} ± {:.2g}", r->objective, r->std_error) : "-",
+        PointText(spec, r->point),
+        ok ? fmt::format("{:.4g} ± {:.2g}", unit.factor * r->objective, unit.factor * r->std_error) : "-",
         ok ? "ok" : (r->status == EvaluationStatus::kSkipped ? "skipped: " : "failed: ") + r->message);
     if (cyclic) {
       const Stat coarse = Of(*r, "coarse_count"), fine = Of(*r, "fine_count");
@@ -335,13 +352,17 @@ void AddSensitivity(std::string& md, const ResultStore& store, const StudySpec& 
     if (!fit.ok) {
       Add(md, "No fit: {}.\n", fit.note);
     } else {
-      Add(md, "A linear least-squares fit of {} over the {} screened designs nearest the best one "
+      const report_stats::ShownUnit unit = ObjectiveUnit(spec, false);
+      const std::string in = unit.unit.empty() ? "" : " [" + unit.unit + "]";
+      Add(md, "A linear least-squares fit of {0} over the {1} screened designs nearest the best one "
           "(no extra runs; distances in each variable's range). A slope within about twice its "
           "standard error of zero is not resolved by these designs.\n\n"
-          "| variable | d objective / d variable | standard error | effect of 10 % of the range |\n|---|---|---|---|\n",
-          ObjectiveMetric(spec, false), fit.designs_used);
+          "| variable | d objective / d variable{2} | standard error{2} | effect of 10 % of the "
+          "range{2} |\n|---|---|---|---|\n",
+          ObjectiveMetric(spec, false), fit.designs_used, in);
       for (const Sensitivity& s : fit.variables) {
-        Add(md, "| {} | {:.4g} | {:.2g} | {:.4g} |\n", s.variable, s.slope, s.slope_error, s.range_effect);
+        Add(md, "| {} | {:.4g} | {:.2g} | {:.4g} |\n", s.variable, unit.factor * s.slope,
+            unit.factor * s.slope_error, unit.factor * s.range_effect);
       }
     }
   }
