@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -48,6 +49,19 @@ std::string Caption(const std::string& file) {
     if (name == known) return caption;
   }
   return name;
+}
+
+// A render's caption from its name (reports/cyclic_plots.h: evaluation-N-seedS-CASE-VIEW.png).
+std::string RenderCaption(const std::string& file) {
+  const std::string stem = std::filesystem::path(file).stem().string();
+  const bool section = stem.size() > 8 && stem.compare(stem.size() - 8, 8, "-section") == 0;
+  const bool stabilized = stem.find("-stabilized") != std::string::npos;
+  unsigned evaluation = 0, seed = 0;
+  if (std::sscanf(stem.c_str(), "evaluation-%u-seed%u", &evaluation, &seed) != 2) return stem;
+  return fmt::format("{}: evaluation {}, seed {}, {} (the last frame it exported)",
+                     section ? "Vertical cross-section through the box's centre"
+                             : "The geogrid from above, bonds coloured by normal force",
+                     evaluation, seed, stabilized ? "with the geogrid" : "without the geogrid");
 }
 
 // Plots in the order a reader asks about them: the gradation and the ruts first.
@@ -194,9 +208,7 @@ void WriteHtmlReport(const ResultStore& store, const StudySpec* spec, const std:
     if (images.empty()) return;
     html += fmt::format("<h2>{}</h2>\n", heading);
     for (const std::string& f : images) {
-      const std::string caption = mime == std::string("image/png")
-                                      ? fs::path(f).stem().string()
-                                      : Caption(f);
+      const std::string caption = mime == std::string("image/png") ? RenderCaption(f) : Caption(f);
       html += fmt::format("<figure data-file=\"{3}\"><img alt=\"{0}\" src=\"data:{1};base64,{2}\">"
                           "<figcaption>{0}</figcaption></figure>\n",
                           Escape(caption), mime, Base64(ReadFile(f)),
@@ -205,6 +217,7 @@ void WriteHtmlReport(const ResultStore& store, const StudySpec* spec, const std:
   };
   figures("Plots", svgs, "image/svg+xml");
   figures("Specimen renders", pngs, "image/png");
+  // Sections of other reports (a surrogate model's) go here, between the plots and the tables.
   // The Markdown reports, most specific first, as HTML (their .md files stay beside the page).
   html += "<h2>Tables</h2>\n";
   bool first = true;

@@ -71,6 +71,9 @@ TEST(CyclicPlots, RendersOnlyThisStudysFrames) {
     renders += entry.path().extension() == ".png";
   }
   EXPECT_EQ(renders, 1u);  // the other study's frame is left out
+  EXPECT_TRUE(Contains(dir + "/report/index.html",
+                       "Vertical cross-section through the box's centre: evaluation 0, seed 1, "
+                       "with the geogrid"));
   std::filesystem::remove_all(dir);
 }
 
