@@ -35,7 +35,8 @@ std::string Caption(const std::string& file) {
       {"rut_vs_cycles.svg", "Rut against load cycles with the geogrid (solid) and without "
                             "(dashed); the band spans the replicates."},
       {"convergence.svg", "The objective of every evaluation in order, and the best so far; "
-                          "failed and skipped evaluations as crosses on the axis."},
+                          "failed evaluations as crosses and skipped ones as rings along the "
+                          "bottom; confirmation runs named."},
       {"design_points.svg", "Every design point, coloured by the objective; grey crosses: skipped "
                             "or failed."},
       {"porosity_profile.svg", "Porosity against height in the best design's layer, before and "
