@@ -1,13 +1,13 @@
 // The study's plots (SVG, reports/plots/chart.h), from the result store alone, written by
 // `interlock report` and at the end of every study beside the tables:
-//  - convergence.svg: the objective against the evaluation, and the best so far (optimize,
-//    calibrate: the metric against its target; sweep with an objective);
+//  - convergence.svg: the objective against the evaluation in its reading unit (a rut in mm),
+//    and the best so far (optimize, calibrate: the metric against its target; sweep with an
+//    objective); failed and skipped evaluations as markers, confirmation runs named;
 //  - design_points.svg: every design point on pairwise scatter plots coloured by the objective
-//    (grey crosses: skipped or failed);
-//  - rut_vs_cycles.svg (cyclic plate): every case's rut curve, with the geogrid (solid) and its
-//    unstabilized twin (dashed), and the thesis's 500-cycle ruts where the gradation is BM50/BM70;
-//  - porosity_profile.svg (cyclic plate): porosity against height after the first and the last
-//    cycle, for the best evaluation;
+//    (grey crosses: skipped or failed), the best design and the references ringed, the colour
+//    bar with the metric's unit;
+//  - cyclic plate: gradation_curves.svg (reports/gradation_curves.h), rut_vs_cycles.svg,
+//    porosity_profile.svg and the renders of this study's frames (reports/cyclic_plots.h);
 //  - force_extension.svg (rib tensile): each evaluation's curve against the target stiffness line;
 //  - heap_profile.svg (angle of repose): the heap's surface profile with the fitted slope.
 #pragma once

@@ -76,5 +76,34 @@ TEST(Headline, CalibrationShowsTargetAchievedAndTheParametersFound) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Headline, SweepShowsTheMetricAgainstTheSweptVariable) {
+  const std::string config = R"({"name": "sweep", "kind": "sweep",
+    "test": {"name": "analytic", "parameters": {"function": "sphere"}},
+    "design": {"variables": [{"name": "x0", "lower": 0, "upper": 1}]},
+    "sweep": {"method": "grid", "levels": 2},
+    "objective": {"metric": "value"}})";
+  std::vector<EvaluationRecord> records;
+  for (const auto& [x, value] : {std::pair{0.0, 0.69999999999999996}, std::pair{1.0, 1.23456789}}) {
+    EvaluationRecord r;
+    r.phase = "sweep";
+    r.point = {x};
+    ReplicateResult rep;
+    rep.value = value;
+    rep.metrics = {{"value", value}};
+    r.replicates.push_back(rep);
+    SummarizeReplicates(r);
+    records.push_back(std::move(r));
+  }
+  const std::string dir = StoreWith("sweep", config, std::move(records));
+  const auto store = ResultStore::OpenReadOnly(dir);
+  const std::optional<StudySpec> spec = StoredStudy(*store);
+  ASSERT_TRUE(spec.has_value());
+  const std::string html = HeadlineHtml(*store, &*spec);
+  EXPECT_NE(html.find("<th>x0</th><th>value (mean ± s.e.)</th>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<td>0</td><td>0.7</td><td>ok</td>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<td>1</td><td>1.235</td><td>ok</td>"), std::string::npos) << html;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace interlock
