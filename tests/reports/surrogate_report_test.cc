@@ -156,7 +156,7 @@ TEST_F(SurrogateReport, WritesItsFilesIntoTheReportAndThePageDeterministically) 
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 203);
   const std::string page = Slurp(first + "/index.html");
   EXPECT_NE(page.find("surrogate_slices_x0.svg"), std::string::npos);
-  EXPECT_NE(page.find("<h2>surrogate.md</h2>"), std::string::npos);
+  EXPECT_NE(page.find("<summary>surrogate.md</summary>"), std::string::npos);
   // The report's best design is the confirmed one the model ranked first.
   const EvaluationRecord& best =
       store->evaluations().at(static_cast<std::size_t>(store->best_index()));
