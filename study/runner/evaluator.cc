@@ -331,10 +331,25 @@ double Evaluator::MetricMean(const EvaluationRecord& r, const std::string& metri
   return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
 }
 
+std::string Evaluator::ObjectiveText(double value) const {
+  // A calibration's objective is its misfit, not the metric.
+  if (spec_.kind == StudyKind::kCalibrate) return fmt::format("misfit {:.6g}", value);
+  std::string unit;
+  if (test_) {
+    for (const MetricInfo& m : test_->MetricInfos()) {
+      if (m.name == metric_) unit = m.unit;
+    }
+  }
+  // One unit per quantity wherever a person reads it: lengths (ruts) in mm, as the reports.
+  if (unit == "m") return fmt::format("{} {:.4g} mm", metric_, 1e3 * value);
+  if (unit.empty() || unit == "1") return fmt::format("{} {:.6g}", metric_, value);
+  return fmt::format("{} {:.6g} {}", metric_, value, unit);
+}
+
 std::string Evaluator::BestText() const {
   const EvaluationRecord* b = best();
   if (!b) return "";
-  return fmt::format("{:.6g} (evaluation {})", b->objective, b->index);
+  return fmt::format("{} (evaluation {})", ObjectiveText(b->objective), b->index);
 }
 
 void Evaluator::Consider(const EvaluationRecord& r) {

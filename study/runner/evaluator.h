@@ -107,6 +107,9 @@ class Evaluator {
   double test_seconds() const { return test_seconds_; }
   // "objective (evaluation N)" of the best, "" when there is none.
   std::string BestText() const;
+  // "rut 9.544 mm": the objective's metric and a value of it in the unit people read (a length
+  // in mm), for progress lines; the store keeps SI.
+  std::string ObjectiveText(double value) const;
 
  private:
   void Consider(const EvaluationRecord& r);

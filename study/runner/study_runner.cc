@@ -519,7 +519,8 @@ void RunConfirmation(const StudySpec& spec, const std::string& metric, bool maxi
     outcome.best_index = best->index;
     outcome.best_value = best->objective;
     outcome.best_point = best->point;
-    best_text = fmt::format("{:.6g} (evaluation {}, confirmed)", best->objective, best->index);
+    best_text = fmt::format("{} (evaluation {}, confirmed)",
+                            confirmer.ObjectiveText(best->objective), best->index);
     store.SetBest(best->index);
   }
   outcome.termination += fmt::format(
@@ -609,7 +610,8 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
     outcome.best_index = best.index;
     outcome.best_value = best.objective;
     outcome.best_point = best.point;
-    best_text = fmt::format("{:.6g} (evaluation {}, by the surrogate)", best.objective, best.index);
+    best_text = fmt::format("{} (evaluation {}, by the surrogate)",
+                            evaluator.ObjectiveText(best.objective), best.index);
     store->SetBest(best.index);
   }
   if (spec.kind == StudyKind::kOptimize &&
