@@ -41,6 +41,7 @@ add_library(interlock_study
   protocols/cyclic_plate/specimen_keys.cc
   protocols/cyclic_plate/specimen_spec.cc
   protocols/cyclic_plate/plate_load.cc
+  protocols/cyclic_plate/force_pulse.cc
   protocols/cyclic_plate/world_frame.cc
   protocols/cyclic_plate/specimen_file.cc
   runner/design_space_check.cc

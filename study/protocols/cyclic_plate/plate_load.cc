@@ -12,6 +12,7 @@
 
 #include "engine/format.h"
 #include "study/lab/clumps/builtin_templates.h"
+#include "study/protocols/cyclic_plate/force_pulse.h"
 #include "study/protocols/cyclic_plate/layer_metrics.h"
 #include "study/protocols/cyclic_plate/world_frame.h"
 #include "study/lab/clumps/clump_scene.h"
@@ -86,6 +87,17 @@ void PlateTestOptions::Validate(const std::string& path, double box_x, double bo
   if (!(local_damping >= 0.0 && local_damping < 1.0)) {
     fail("local_damping", local_damping, "must be in [0, 1)");
   }
+  if (loading == PlateLoading::kForcePulse) {
+    if (!(pulse_duration > 0.0)) fail("pulse_duration", pulse_duration, "must be > 0 [s]");
+    if (!(servo_max_speed > 0.0)) fail("servo_max_speed", servo_max_speed, "must be > 0 [m/s]");
+    if (!(seating_force > 0.0)) {
+      fail("seating_force", seating_force,
+           "must be > 0 with loading \"force_pulse\": the pulse starts and ends there");
+    }
+    if (!(contact_normal_stiffness > 0.0)) {
+      fail("aggregate/normal_stiffness", contact_normal_stiffness, "must be > 0 [N/m]");
+    }
+  }
   if (!(max_cycle_time > 0.0)) fail("max_cycle_time", max_cycle_time, "must be > 0 [s]");
   if (!(porosity_slice > 0.0)) fail("porosity_slice", porosity_slice, "must be > 0 [m]");
 }
@@ -125,8 +137,8 @@ ClumpId AddPlate(World& world, const PlateTestOptions& options, double plate_mas
 // The plate is driven at exactly unload_speed, every degree of freedom locked at that
 // velocity (engine: SetClumpFreeDofs with a held velocity), as by a jack. (Lifting it in
 // runs of 10 steps, so that the steps' passes fuse, measured no faster.)
-void Unload(World& world, ClumpId plate, const PlateTestOptions& options, int cycle,
-            CycleRecord& r, PlateTestResult& result) {
+void Unload(World& world, ClumpId plate, const PlateTestOptions& options,
+            const InertialGauge& gauge, int cycle, CycleRecord& r, PlateTestResult& result) {
   world.SetClumpFreeDofs(plate, 0, Vec3{0.0, 0.0, options.unload_speed});
   const double unload_start = world.time();
   while (world.time() - unload_start < options.max_cycle_time) {
@@ -136,7 +148,12 @@ void Unload(World& world, ClumpId plate, const PlateTestOptions& options, int cy
       result.message = fmt::format("cycle {} (unloading): {}", cycle, status.message);
       break;
     }
-    if (world.clumps().contact_force[plate].z <= options.seating_force) break;
+    const double force = world.clumps().contact_force[plate].z;
+    if (force > 0.0) {
+      r.inertial_number_max =
+          std::max(r.inertial_number_max, gauge.At(world.clumps().velocity[plate].z, force));
+    }
+    if (force <= options.seating_force) break;
   }
   r.unload_duration = world.time() - unload_start;
   r.unloaded_height = world.clumps().position[plate].z;
@@ -156,6 +173,68 @@ void MeasureLayer(const World& world, const PreparedSpecimen& specimen,
     GeogridStatistics(world, r);
     r.particles_in_apertures = ParticlesCrossing(world, plane);
   }
+}
+
+// One drop cycle (the header's steps 1 to 4): released (from where it rests when `seated`),
+// loaded to stop_force, unloaded; `seated` says how it ended. result.ok false: the cycle failed.
+void DropCycle(World& world, ClumpId plate, const PlateTestOptions& options,
+               const InertialGauge& gauge, const Quat& flat, int cycle, bool& seated,
+               double& first_contact, CycleRecord& r, PlateTestResult& result) {
+  const Domain& d = world.domain();
+  const double cx = 0.5 * (d.lower.x + d.upper.x), cy = 0.5 * (d.lower.y + d.upper.y);
+  const double plate_radius = 0.5 * options.plate_diameter;
+  if (seated) {
+    // Released where it rests: weight on, held velocity off.
+    world.SetClumpVelocity(plate, Vec3{});
+  } else {
+    const double surface =
+        HighestTopUnder(world, kAggregateGroup | kGeogridGroup, cx, cy, plate_radius);
+    const double gap = cycle == 1 ? options.first_drop_height : options.redrop_gap;
+    world.SetClumpPose(plate, {cx, cy, surface + gap + options.plate_pebble_radius}, flat);
+    world.Prepare();
+  }
+  const double cycle_start = world.time();
+  bool reached = false;
+  double force = 0.0;
+  while (world.time() - cycle_start < options.max_cycle_time) {
+    // Single steps near the events a cycle reads (first contact, stop_force), runs of a few
+    // steps elsewhere (a run fuses each step's integrate pass with the next one's predict).
+    // The inertial number is read at the steps in contact that end a run.
+    const bool far = !std::isnan(first_contact) && force < 0.8 * options.stop_force;
+    const RunStatus status = world.Run(far ? 10 : 1);
+    if (!status.ok()) {
+      result.ok = false;
+      result.message = fmt::format("cycle {}: {}", cycle, status.message);
+      return;
+    }
+    force = world.clumps().contact_force[plate].z;
+    r.peak_force = std::max(r.peak_force, force);
+    if (force > 0.0) {
+      r.inertial_number_max =
+          std::max(r.inertial_number_max, gauge.At(world.clumps().velocity[plate].z, force));
+    }
+    if (std::isnan(first_contact) && force > 0.0) first_contact = world.clumps().position[plate].z;
+    if (force >= options.stop_force) {
+      reached = true;
+      break;
+    }
+  }
+  if (!reached) {
+    result.ok = false;
+    result.message = fmt::format(
+        "cycle {}: the plate contact force reached only {:.4g} N of stop_force {:.4g} N within "
+        "max_cycle_time {:.3g} s (plate centre {:.4g} m; the layer gave way or the plate is too "
+        "light)",
+        cycle, r.peak_force, options.stop_force, options.max_cycle_time,
+        world.clumps().position[plate].z);
+    return;
+  }
+  r.plate_height = world.clumps().position[plate].z;
+  r.rut = first_contact - r.plate_height;
+  Unload(world, plate, options, gauge, cycle, r, result);
+  seated = options.seating_force > 0.0 && result.ok;
+  // Free to fall again (guided vertically, if it was), at rest until released.
+  world.SetClumpFreeDofs(plate, options.guided ? kClumpMoveZ : kAllDofs);
 }
 
 }  // namespace
@@ -187,59 +266,38 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
     frames = std::make_unique<FrameFile>(options.frame_stem);
     if (frame_cycles.count(0)) frames->Append(FrameOf(world, 0));
   }
+  const ServoPlate servo{plate, cx, cy, plate_radius, options.plate_pebble_radius};
+  // The inertial number's grain size and density: the aggregate's (force_pulse.h).
+  const InertialGauge gauge{plate_radius, MassMedianDiameter(world, kAggregateGroup),
+                            options.aggregate_density, options.seating_force};
+  const bool pulse = options.loading == PlateLoading::kForcePulse;
   bool seated = false;  // the plate rests on the layer at the seating force (seating_force > 0)
   for (int cycle = 1; cycle <= options.cycles; ++cycle) {
-    if (seated) {
-      // Released where it rests: weight on, held velocity off.
-      world.SetClumpVelocity(plate, Vec3{});
-    } else {
-      const double surface =
-          HighestTopUnder(world, kAggregateGroup | kGeogridGroup, cx, cy, plate_radius);
-      const double gap = cycle == 1 ? options.first_drop_height : options.redrop_gap;
-      world.SetClumpPose(plate, {cx, cy, surface + gap + options.plate_pebble_radius}, flat);
-      world.Prepare();
-    }
     const double cycle_start = world.time();
     CycleRecord r;
     r.cycle = cycle;
-    bool reached = false;
-    double force = 0.0;
-    while (world.time() - cycle_start < options.max_cycle_time) {
-      // Single steps near the events a cycle reads (first contact, stop_force), runs of a few
-      // steps elsewhere (a run fuses each step's integrate pass with the next one's predict).
-      const bool far = !std::isnan(first_contact) && force < 0.8 * options.stop_force;
-      const RunStatus status = world.Run(far ? 10 : 1);
-      if (!status.ok()) {
+    if (pulse) {
+      std::string failure;
+      if (cycle == 1) {
+        const double surface =
+            HighestTopUnder(world, kAggregateGroup | kGeogridGroup, cx, cy, plate_radius);
+        world.SetClumpPose(
+            plate, {cx, cy, surface + options.first_drop_height + options.plate_pebble_radius},
+            flat);
+        world.Prepare();
+        failure = ApproachSeat(world, servo, options, gauge, first_contact, r);
+      }
+      if (failure.empty()) failure = PulseCycle(world, servo, options, gauge, r);
+      if (!failure.empty()) {
         result.ok = false;
-        result.message = fmt::format("cycle {}: {}", cycle, status.message);
+        result.message = failure;
         break;
       }
-      force = world.clumps().contact_force[plate].z;
-      r.peak_force = std::max(r.peak_force, force);
-      if (std::isnan(first_contact) && force > 0.0) first_contact = world.clumps().position[plate].z;
-      if (force >= options.stop_force) {
-        reached = true;
-        break;
-      }
+      r.rut = first_contact - r.plate_height;
+    } else {
+      DropCycle(world, plate, options, gauge, flat, cycle, seated, first_contact, r, result);
+      if (!result.ok) break;
     }
-    if (!result.ok) break;
-    if (!reached) {
-      result.ok = false;
-      result.message = fmt::format(
-          "cycle {}: the plate contact force reached only {:.4g} N of stop_force {:.4g} N within "
-          "max_cycle_time {:.3g} s (plate centre {:.4g} m; the layer gave way or the plate is too "
-          "light)",
-          cycle, r.peak_force, options.stop_force, options.max_cycle_time,
-          world.clumps().position[plate].z);
-      break;
-    }
-    r.plate_height = world.clumps().position[plate].z;
-    r.rut = first_contact - r.plate_height;
-    Unload(world, plate, options, cycle, r, result);
-    seated = options.seating_force > 0.0 && result.ok;
-    // Free to fall again (guided vertically, if it was), at rest until released.
-    world.SetClumpFreeDofs(plate, options.guided ? kClumpMoveZ : kAllDofs);
-    if (!result.ok) break;
     r.duration = world.time() - cycle_start;
     MeasureLayer(world, specimen, options, r);
     result.cycles.push_back(r);

@@ -22,6 +22,10 @@
 // an overlap — `guided = false` gives that free clump. It is put back flat and centred at each
 // drop either way.
 //
+// That is the "drop" loading (the default). "force_pulse" instead drives the guided plate's
+// force through a haversine pulse by a servo on its velocity (force_pulse.h): the loading rate is
+// the pulse's, not the plate's fall.
+//
 // Recorded per cycle: plate centre height and rut, its height after unloading, peak plate
 // contact force, the porosity profile in slabs through the depth (and the slabs just above and
 // below the geogrid), geogrid bond statistics (largest tensile and compressive normal force,
@@ -41,7 +45,13 @@ namespace interlock::cyclic {
 
 // Built from the test's options by PlateTestOptionsOf (cyclic_plate_options.h); the defaults are
 // the declaration's (`interlock describe cyclic_plate`), not repeated here.
+enum class PlateLoading {
+  kDrop,        // the plate falls under its weight until stop_force (above)
+  kForcePulse,  // the plate's force follows a haversine pulse, servo-controlled (force_pulse.h)
+};
+
 struct PlateTestOptions {
+  PlateLoading loading{};
   double plate_diameter{};       // [m]
   double plate_pebble_radius{};  // radius of the plate clump's pebbles [m]
   double plate_weight{};         // [N]
@@ -66,6 +76,14 @@ struct PlateTestOptions {
   // dissipation from the contacts' dashpots and friction; PFC3D 4 gave balls 0.7 by default,
   // which makes every cycle quasi-static).
   double local_damping{};
+  // Force pulse only (force_pulse.h): the pulse's duration T [s] and the servo's speed limit
+  // [m/s], which is also the approach speed of the first cycle.
+  double pulse_duration{};
+  double servo_max_speed{};
+  // Of the plate–aggregate contact (the aggregate's linear model): the servo's stiffness
+  // estimate and the inertial number's density.
+  double contact_normal_stiffness{};  // kn [N/m]
+  double aggregate_density{};         // [kg/m³]
   std::vector<int> frame_cycles;     // ParaView frames after these cycles (0: before loading) ...
   std::string frame_stem;            // ... into frame_stem.h5 / .xdmf (study/store/frame_file.h)
   std::vector<int> snapshot_cycles;  // save a World snapshot after these cycles ...
@@ -77,9 +95,16 @@ struct PlateTestOptions {
 
 struct CycleRecord {
   int cycle = 0;
-  double plate_height = 0.0;  // plate centre height when stop_force was reached [m]
+  // Plate centre height when stop_force was reached (force pulse: at t = T/2, the target's
+  // peak) [m].
+  double plate_height = 0.0;
   double rut = 0.0;           // first-contact height − plate_height [m]
   double peak_force = 0.0;    // largest plate contact force in the cycle [N]
+  // Force pulse: the largest |F − F_target| over the pulse / stop_force [-] (0 for a drop).
+  double tracking_error = 0.0;
+  // The largest inertial number under the plate over the cycle's steps in contact
+  // (force_pulse.h, InertialGauge) [-].
+  double inertial_number_max = 0.0;
   double duration = 0.0;      // simulated [s]
   double unload_duration = 0.0;  // of which raising the plate to seating_force (or free) [s]
   // Plate centre height where the unloading ended (its force down to seating_force, or free) [m]:
