@@ -122,8 +122,10 @@ CaseResult RunCase(const CyclicPlateOptions& o, const cy::SpecimenSpec& spec,
   if (o.log_progress) {
     on_cycle = [](const cy::CycleRecord& r) {
       fmt::print(stderr,
-                 "[cycle {}] rut {:.3f} mm, peak {:.0f} N, {:.4f} s simulated ({:.4f} s unloading)\n",
-                 r.cycle, 1e3 * r.rut, r.peak_force, r.duration, r.unload_duration);
+                 "[cycle {}] rut {:.3f} mm, peak {:.0f} N, {:.4f} s simulated ({:.4f} s unloading), "
+                 "I max {:.3g}, tracking error {:.3g}\n",
+                 r.cycle, 1e3 * r.rut, r.peak_force, r.duration, r.unload_duration,
+                 r.inertial_number_max, r.tracking_error);
     };
   }
   // Mass scaling for the loading. The aggregate's inertia (not its weight) scaled by s lengthens
@@ -214,6 +216,12 @@ std::vector<MetricInfo> CyclicPlateTest::MetricInfos() const {
       {"geogrid_benefit_extrapolated", "1", "the same of the power-law ruts at extrapolate_to"},
       {"plate_pressure", "Pa", "stop_force / plate area"},
       {"peak_force_mean", "N", "mean over the cycles of the peak plate contact force"},
+      {"inertial_number_max", "1",
+       "largest inertial number I = (|plate vz| / plate radius)·d50 / √(p/ρ) under the plate over "
+       "the run (GDR MiDi 2004; quasi-static below about 1e-3; force_pulse.h)"},
+      {"inertial_number_median", "1", "median over the cycles of each cycle's largest I"},
+      {"servo_tracking_error", "1",
+       "force_pulse: largest |F − F_target| over all pulses / stop_force (the servo's lag)"},
       {"layer_porosity", "1", "porosity of the prepared layer at rest"},
       {"layer_porosity_unstabilized", "1", "the twin's (twin only)"},
       {"porosity_before_compaction", "1", "the layer's porosity before the final compaction"},
@@ -345,6 +353,10 @@ std::string CyclicPlateTest::MetricUnavailableWith(const CyclicPlateOptions& o,
     return "'" + metric + "' compares the rut's rates in the second and last fifths of the "
            "cycles, and this study runs " + std::to_string(o.cycles) + ": set cycles >= 5";
   }
+  if (metric == "servo_tracking_error" && o.loading != "force_pulse") {
+    return "'servo_tracking_error' is the force pulse's servo lag, and this study drops the "
+           "plate: set loading: \"force_pulse\"";
+  }
   if (ends_with("_slope_late") && o.cycles < 2) {
     return "'" + metric + "' is a slope over the last cycles, and this study runs 1: set "
            "cycles >= 2";
@@ -353,6 +365,24 @@ std::string CyclicPlateTest::MetricUnavailableWith(const CyclicPlateOptions& o,
 }
 
 namespace {
+
+// How far from quasi-static the loading was (force_pulse.h): the inertial number's largest and
+// median per-cycle maximum, and the servo's tracking error.
+void ReportLoadingRate(const std::vector<cy::CycleRecord>& cycles, const CyclicPlateOptions& o,
+                       TestOutcome& out) {
+  std::vector<double> per_cycle;
+  double tracking = 0.0;
+  for (const cy::CycleRecord& r : cycles) {
+    per_cycle.push_back(r.inertial_number_max);
+    tracking = std::max(tracking, r.tracking_error);
+  }
+  std::sort(per_cycle.begin(), per_cycle.end());
+  const std::size_t n = per_cycle.size();
+  out.metrics["inertial_number_max"] = per_cycle.back();
+  out.metrics["inertial_number_median"] =
+      n % 2 == 1 ? per_cycle[n / 2] : 0.5 * (per_cycle[n / 2 - 1] + per_cycle[n / 2]);
+  if (o.loading == "force_pulse") out.metrics["servo_tracking_error"] = tracking;
+}
 
 // The stabilized (or only) case's figures and series.
 void ReportMainCase(const CaseResult& main, const CyclicPlateOptions& o, TestOutcome& out) {
@@ -386,6 +416,7 @@ void ReportMainCase(const CaseResult& main, const CyclicPlateOptions& o, TestOut
     double peak = 0.0;
     for (const cy::CycleRecord& r : t.cycles) peak += r.peak_force;
     out.metrics["peak_force_mean"] = peak / static_cast<double>(t.cycles.size());
+    ReportLoadingRate(t.cycles, o, out);
     if (sp.geogrid_spheres > 0) {
       out.metrics["bond_max_tension"] = last.bond_max_tension;
       out.metrics["bond_max_compression"] = last.bond_max_compression;

@@ -199,7 +199,16 @@ void DeclareSpecimen(OptionSet<O>& s) {
 }
 
 void DeclareLoading(OptionSet<O>& s) {
-  s.Integer("cycles", &O::cycles, "", 500, 1, 1'000'000, "plate drops")
+  s.String("loading", &O::loading, "drop", {"drop", "force_pulse"},
+           "drop: the plate falls under its weight until stop_force (thesis §5.3.2); force_pulse: "
+           "its force follows a servo-controlled haversine pulse from seating_force to "
+           "stop_force and back (force_pulse.h)")
+      // 0.05 s: docs/cyclic-convergence.md (the rut with 0.1 s against 0.05 s).
+      .Number("pulse_duration", &O::pulse_duration, "s", 0.05, R::OpenClosed(0, 100),
+              "force_pulse: duration T of one pulse; the loading rate is set by it")
+      .Number("servo_max_speed", &O::servo_max_speed, "m/s", 0.25, R::OpenClosed(0, 100),
+              "force_pulse: the servo's speed limit, also the first approach's speed")
+      .Integer("cycles", &O::cycles, "", 500, 1, 1'000'000, "plate drops (or pulses)")
       .Number("plate_diameter", &O::plate_diameter, "m", 0.3, R::OpenClosed(0, 100),
               "the loading plate")
       .Number("plate_pebble_radius", &O::plate_pebble_radius, "m", 0.01, R::OpenClosed(0, 1),
@@ -405,6 +414,11 @@ cy::SpecimenSpec SpecimenSpecOf(const CyclicPlateOptions& o) {
 
 cy::PlateTestOptions PlateTestOptionsOf(const CyclicPlateOptions& o) {
   cy::PlateTestOptions l;
+  l.loading = o.loading == "force_pulse" ? cy::PlateLoading::kForcePulse : cy::PlateLoading::kDrop;
+  l.pulse_duration = o.pulse_duration;
+  l.servo_max_speed = o.servo_max_speed;
+  l.contact_normal_stiffness = o.aggregate.normal_stiffness;
+  l.aggregate_density = o.aggregate.density;
   l.cycles = o.cycles;
   l.plate_diameter = o.plate_diameter;
   l.plate_pebble_radius = o.plate_pebble_radius;

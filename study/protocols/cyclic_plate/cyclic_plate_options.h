@@ -89,6 +89,9 @@ struct CyclicPlateOptions {
   double time_step_safety;
   int threads;
   // Loading.
+  std::string loading;  // "drop" or "force_pulse"
+  double pulse_duration;
+  double servo_max_speed;
   int cycles;
   double plate_diameter;
   double plate_pebble_radius;
