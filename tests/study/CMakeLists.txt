@@ -110,6 +110,7 @@ add_executable(cyclic_tests
   protocols/cyclic_plate/specimen_keys_test.cc
   protocols/cyclic_plate/cyclic_validity_test.cc
   protocols/cyclic_plate/cyclic_plate_options_test.cc
+  protocols/cyclic_plate/force_pulse_test.cc
 )
 target_link_libraries(cyclic_tests PRIVATE interlock_study GTest::gtest_main)
 target_compile_definitions(cyclic_tests PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
