@@ -220,8 +220,8 @@ std::vector<MetricInfo> CyclicPlateTest::MetricInfos() const {
        "largest inertial number I = (|plate vz| / plate radius)·d50 / √(p/ρ) under the plate over "
        "the run (GDR MiDi 2004; quasi-static below about 1e-3; force_pulse.h)"},
       {"inertial_number_median", "1", "median over the cycles of each cycle's largest I"},
-      {"servo_tracking_error", "1",
-       "force_pulse: largest |F − F_target| over all pulses / stop_force (the servo's lag)"},
+      {"pulse_tracking_error", "1",
+       "force_pulse: largest |F − F_target| over all pulses / stop_force (the plate's inertia and the stones' jumps)"},
       {"layer_porosity", "1", "porosity of the prepared layer at rest"},
       {"layer_porosity_unstabilized", "1", "the twin's (twin only)"},
       {"porosity_before_compaction", "1", "the layer's porosity before the final compaction"},
@@ -353,8 +353,8 @@ std::string CyclicPlateTest::MetricUnavailableWith(const CyclicPlateOptions& o,
     return "'" + metric + "' compares the rut's rates in the second and last fifths of the "
            "cycles, and this study runs " + std::to_string(o.cycles) + ": set cycles >= 5";
   }
-  if (metric == "servo_tracking_error" && o.loading != "force_pulse") {
-    return "'servo_tracking_error' is the force pulse's servo lag, and this study drops the "
+  if (metric == "pulse_tracking_error" && o.loading != "force_pulse") {
+    return "'pulse_tracking_error' is the force pulse's tracking error, and this study drops the "
            "plate: set loading: \"force_pulse\"";
   }
   if (ends_with("_slope_late") && o.cycles < 2) {
@@ -367,7 +367,7 @@ std::string CyclicPlateTest::MetricUnavailableWith(const CyclicPlateOptions& o,
 namespace {
 
 // How far from quasi-static the loading was (force_pulse.h): the inertial number's largest and
-// median per-cycle maximum, and the servo's tracking error.
+// median per-cycle maximum, and the pulse's tracking error.
 void ReportLoadingRate(const std::vector<cy::CycleRecord>& cycles, const CyclicPlateOptions& o,
                        TestOutcome& out) {
   std::vector<double> per_cycle;
@@ -381,7 +381,7 @@ void ReportLoadingRate(const std::vector<cy::CycleRecord>& cycles, const CyclicP
   out.metrics["inertial_number_max"] = per_cycle.back();
   out.metrics["inertial_number_median"] =
       n % 2 == 1 ? per_cycle[n / 2] : 0.5 * (per_cycle[n / 2 - 1] + per_cycle[n / 2]);
-  if (o.loading == "force_pulse") out.metrics["servo_tracking_error"] = tracking;
+  if (o.loading == "force_pulse") out.metrics["pulse_tracking_error"] = tracking;
 }
 
 // The stabilized (or only) case's figures and series.

@@ -201,13 +201,13 @@ void DeclareSpecimen(OptionSet<O>& s) {
 void DeclareLoading(OptionSet<O>& s) {
   s.String("loading", &O::loading, "drop", {"drop", "force_pulse"},
            "drop: the plate falls under its weight until stop_force (thesis §5.3.2); force_pulse: "
-           "its force follows a servo-controlled haversine pulse from seating_force to "
+           "a light guided plate is pressed by a haversine force pulse from seating_force to "
            "stop_force and back (force_pulse.h)")
       // 0.05 s: docs/cyclic-convergence.md (the rut with 0.1 s against 0.05 s).
       .Number("pulse_duration", &O::pulse_duration, "s", 0.05, R::OpenClosed(0, 100),
               "force_pulse: duration T of one pulse; the loading rate is set by it")
-      .Number("servo_max_speed", &O::servo_max_speed, "m/s", 0.25, R::OpenClosed(0, 100),
-              "force_pulse: the servo's speed limit, also the first approach's speed")
+      .Number("pulse_plate_mass", &O::pulse_plate_mass, "kg", 5, R::OpenClosed(0, 1e6),
+              "force_pulse: the plate's inertial mass (its force is the pulse, not its weight)")
       .Integer("cycles", &O::cycles, "", 500, 1, 1'000'000, "plate drops (or pulses)")
       .Number("plate_diameter", &O::plate_diameter, "m", 0.3, R::OpenClosed(0, 100),
               "the loading plate")
@@ -416,8 +416,7 @@ cy::PlateTestOptions PlateTestOptionsOf(const CyclicPlateOptions& o) {
   cy::PlateTestOptions l;
   l.loading = o.loading == "force_pulse" ? cy::PlateLoading::kForcePulse : cy::PlateLoading::kDrop;
   l.pulse_duration = o.pulse_duration;
-  l.servo_max_speed = o.servo_max_speed;
-  l.contact_normal_stiffness = o.aggregate.normal_stiffness;
+  l.pulse_plate_mass = o.pulse_plate_mass;
   l.aggregate_density = o.aggregate.density;
   l.cycles = o.cycles;
   l.plate_diameter = o.plate_diameter;

@@ -91,7 +91,7 @@ struct CyclicPlateOptions {
   // Loading.
   std::string loading;  // "drop" or "force_pulse"
   double pulse_duration;
-  double servo_max_speed;
+  double pulse_plate_mass;
   int cycles;
   double plate_diameter;
   double plate_pebble_radius;

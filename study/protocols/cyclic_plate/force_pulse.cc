@@ -15,13 +15,6 @@ double PulseTarget(double t, double duration, double seat, double peak) {
   return seat + (peak - seat) * s * s;
 }
 
-double ServoVelocity(double target, double force, int contacts, double kn, double dt,
-                     double max_speed) {
-  const double k_est = std::max(contacts, 1) * kn;
-  const double gain = kServoFraction / (k_est * dt);
-  return std::clamp(-gain * (target - force), -max_speed, max_speed);
-}
-
 double InertialNumber(double plate_speed, double plate_radius, double diameter, double pressure,
                       double density) {
   const double shear_rate = std::abs(plate_speed) / plate_radius;
@@ -55,82 +48,91 @@ double MassMedianDiameter(const World& world, std::uint32_t group_mask) {
   return 2.0 * radius_mass.back().first;
 }
 
-int ContactsUnder(const World& world, std::uint32_t group_mask, double x, double y,
-                  double plate_radius, double underside) {
-  const Domain& d = world.domain();
-  const Bodies& b = world.bodies();
-  int n = 0;
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    if (!(b.groups[i] & group_mask) || b.position[i].z + b.radius[i] < underside) continue;
-    const Vec3 delta = d.MinimumImage(Vec3{b.position[i].x - x, b.position[i].y - y, 0.0});
-    if (delta.x * delta.x + delta.y * delta.y < plate_radius * plate_radius) ++n;
-  }
-  return n;
-}
-
 namespace {
 
-// One step with the plate's velocity held at the servo's answer to `target` (the force wanted
-// after the step): the error is the last step's measured force against it.
-RunStatus ServoStep(World& world, const ServoPlate& p, const PlateTestOptions& o, double target) {
-  const Clumps& c = world.clumps();
-  const double force = c.contact_force[p.plate].z;
-  const double underside = c.position[p.plate].z - p.pebble_radius;
-  const int contacts =
-      ContactsUnder(world, kAggregateGroup | kGeogridGroup, p.cx, p.cy, p.radius, underside);
-  const double vz = ServoVelocity(target, force, contacts, o.contact_normal_stiffness,
-                                  world.time_step(), o.servo_max_speed);
-  world.SetClumpFreeDofs(p.plate, 0, Vec3{0.0, 0.0, vz});
-  return world.Step();
+constexpr double kGravity = 9.81;  // [m/s²], as the plate's weight in plate_load.cc
+
+// Sets the plate's applied force so that, with gravity on its own mass, `down` newtons press it
+// down (the applied part is upward where the mass alone weighs more).
+void PressDown(World& world, ClumpId plate, double down) {
+  const double weight = world.clumps().mass[plate] * kGravity;
+  world.SetClumpAppliedForce(plate, Vec3{0.0, 0.0, -(down - weight)});
+}
+
+void Observe(const World& world, ClumpId plate, const InertialGauge& gauge, CycleRecord& r) {
+  const double force = world.clumps().contact_force[plate].z;
+  r.peak_force = std::max(r.peak_force, force);
+  if (force > 0.0) {
+    r.inertial_number_max =
+        std::max(r.inertial_number_max, gauge.At(world.clumps().velocity[plate].z, force));
+  }
 }
 
 }  // namespace
 
-std::string ApproachSeat(World& world, const ServoPlate& p, const PlateTestOptions& o,
-                         const InertialGauge& gauge, double& first_contact, CycleRecord& r) {
+std::string SeatPlate(World& world, ClumpId plate, const PlateTestOptions& o,
+                      const InertialGauge& gauge, double& first_contact, CycleRecord& r) {
+  PressDown(world, plate, o.seating_force);
   const double start = world.time();
+  double contact_time = std::nan("");
   while (world.time() - start < o.max_cycle_time) {
-    const RunStatus status = ServoStep(world, p, o, o.seating_force);
-    if (!status.ok()) return "cycle 1 (approach): " + status.message;
-    const double force = world.clumps().contact_force[p.plate].z;
-    if (force <= 0.0) continue;
-    if (std::isnan(first_contact)) first_contact = world.clumps().position[p.plate].z;
-    r.peak_force = std::max(r.peak_force, force);
-    r.inertial_number_max =
-        std::max(r.inertial_number_max, gauge.At(world.clumps().velocity[p.plate].z, force));
-    if (force >= 0.9 * o.seating_force) return "";
+    // Single steps until the first contact (the rut's zero is read there), blocks after it.
+    const RunStatus status = world.Run(std::isnan(first_contact) ? 1 : kPulseBlockSteps);
+    if (!status.ok()) return "cycle 1 (seating): " + status.message;
+    Observe(world, plate, gauge, r);
+    if (std::isnan(first_contact)) {
+      if (world.clumps().contact_force[plate].z > 0.0) {
+        first_contact = world.clumps().position[plate].z;
+        contact_time = world.time();
+      }
+      continue;
+    }
+    if (world.time() - contact_time >= o.pulse_duration) return "";
   }
   return fmt::format(
-      "cycle 1 (approach): the plate's force did not reach the seating force {:.4g} N within "
-      "max_cycle_time {:.3g} s (plate centre {:.4g} m)",
-      o.seating_force, o.max_cycle_time, world.clumps().position[p.plate].z);
+      "cycle 1 (seating): the plate, pressed by the seating force {:.4g} N, did not come to rest "
+      "on the layer within max_cycle_time {:.3g} s (plate centre {:.4g} m)",
+      o.seating_force, o.max_cycle_time, world.clumps().position[plate].z);
 }
 
-std::string PulseCycle(World& world, const ServoPlate& p, const PlateTestOptions& o,
+std::string PulseCycle(World& world, ClumpId plate, const PlateTestOptions& o,
                        const InertialGauge& gauge, CycleRecord& r) {
   const double t0 = world.time();
   const double dt = world.time_step();
   const double T = o.pulse_duration;
+  const double block = kPulseBlockSteps * dt;
   bool read = false;
-  // Steps until t reaches T (to half a step: the pulse ends on the step nearest T).
-  while (world.time() - t0 < T - 0.5 * dt) {
-    const double next = world.time() - t0 + dt;
-    const RunStatus status =
-        ServoStep(world, p, o, PulseTarget(next, T, o.seating_force, o.stop_force));
+  const double window = T / kInertialWindows;
+  double window_start = 0.0, window_z = world.clumps().position[plate].z;
+  // Blocks until t reaches T (to half a block: the pulse ends on the block end nearest T); each
+  // block is pressed by the target at its middle.
+  while (world.time() - t0 < T - 0.5 * block) {
+    const double middle = world.time() - t0 + 0.5 * block;
+    PressDown(world, plate, PulseTarget(middle, T, o.seating_force, o.stop_force));
+    const RunStatus status = world.Run(kPulseBlockSteps);
     if (!status.ok()) return fmt::format("cycle {}: {}", r.cycle, status.message);
     const double t = world.time() - t0;
-    const Clumps& c = world.clumps();
-    const double force = c.contact_force[p.plate].z;
+    const double force = world.clumps().contact_force[plate].z;
     const double target = PulseTarget(t, T, o.seating_force, o.stop_force);
     r.peak_force = std::max(r.peak_force, force);
     r.tracking_error = std::max(r.tracking_error, std::abs(force - target) / o.stop_force);
-    r.inertial_number_max = std::max(r.inertial_number_max, gauge.At(c.velocity[p.plate].z, force));
-    if (!read && t >= 0.5 * T - 0.5 * dt) {
-      r.plate_height = c.position[p.plate].z;
+    // The inertial number from the plate's mean speed over a twentieth of the pulse: the light
+    // plate's own speed jitters as single stones slip under it, which is not the layer's
+    // deformation rate.
+    if (t >= window_start + window - 0.5 * block) {
+      const double z = world.clumps().position[plate].z;
+      const double speed = (z - window_z) / (t - window_start);
+      r.inertial_number_max = std::max(r.inertial_number_max, gauge.At(speed, force));
+      window_start = t;
+      window_z = z;
+    }
+    if (!read && t >= 0.5 * T - 0.5 * block) {
+      r.plate_height = world.clumps().position[plate].z;
       read = true;
     }
   }
-  r.unloaded_height = world.clumps().position[p.plate].z;
+  PressDown(world, plate, o.seating_force);
+  r.unloaded_height = world.clumps().position[plate].z;
   r.unload_duration = world.time() - t0 - 0.5 * T;
   return "";
 }

@@ -4,24 +4,25 @@
 // Force pulse ("loading": "force_pulse"). The drop (plate_load.h) loads the layer at the rate
 // the 5.1 t plate's own fall sets, so the rut depends on the plate's inertia and on the local
 // damping that also brakes the plate (docs/cyclic-test-log.md, "A lighter plate: no"). Here the
-// plate is driven like the loading ram of a servo-hydraulic repeated plate load test: its force
-// follows the haversine pulse
+// plate is loaded like the ram of a servo-hydraulic repeated-load test (the haversine pulse of,
+// e.g., AASHTO T 307's resilient modulus test): the force pressing the plate down follows
 //     F(t) = F_seat + (F_stop − F_seat)·sin²(π t / T),  t in [0, T],  T = pulse_duration,
 // one pulse per cycle, back to back (no lift-off: at t = T the plate rests at F_seat and the
 // next pulse starts). The cycle's reading is the plate height at t = T/2 (F at its peak).
 //
-// Servo law: PFC's servo-controlled walls (Itasca 2008, PFC3D 4.0 manual, the servo-mechanism
-// that holds a confining stress on walls): each step the plate's vertical velocity is HELD at
-//     vz = −G·(F_target − F),  |vz| <= servo_max_speed,  G = α / (k_est·Δt),
-// where F is the plate's measured contact force of the step and k_est = N_c·kn bounds the
-// stiffness the plate feels from above: N_c contacts of normal stiffness kn in parallel (the
-// layer beneath is in series with them, so the true stiffness is lower). One step then closes at
-// most the fraction α of the force error, whatever the layer: stable for α < 1, PFC's
-// stability condition. α = kServoFraction. N_c is counted geometrically
-// (ContactsUnder): the spheres in the plate's footprint whose top reaches its underside.
-// Because the velocity is held, PFC's local damping acts on the aggregate and the geogrid only,
-// not on the plate: the loading rate is the pulse's, not what damping leaves of the plate's
-// fall.
+// The plate is force-controlled, not servo-controlled: a guided plate of a small inertial mass m
+// (pulse_plate_mass; a steel plate and its load cell, not the 5.1 t clump) carries the applied
+// force F(t), set before every block of kPulseBlockSteps steps (gravity pulls on m, the rest is
+// applied). Its equation of motion m·z̈ = −F(t) + F_contact makes the contact force follow F(t)
+// to within m·z̈: with the default m = 5 kg on a layer of secant stiffness k ≈ 3e7 N/m the
+// plate's own period 2π√(m/k) ≈ 2.6 ms is a twentieth of a 50 ms pulse (a 50 kg plate, near the
+// pulse's period on a soft layer, overshot the target by 31 %; tests/.../force_pulse_test.cc),
+// and the local damping on the plate's net
+// force damps what the pulse excites. (A velocity servo on the measured contact force, as PFC's
+// servo-controlled walls, was tried first: the per-step contact force under a plate on a few
+// dozen stones jumps as each stone slips, and the servo chased those jumps, missing the target
+// by 40–70 % of F_stop; docs/cyclic-convergence.md.) The loading rate is then the pulse's: T
+// halved or doubled is a check the convergence table runs, and so is m / 4.
 //
 // Inertial number (GDR MiDi 2004, "On dense granular flows", Eur. Phys. J. E 14; da Cruz et al.
 // 2005, Phys. Rev. E 72): I = γ̇·d / √(p/ρ), the ratio of the time a grain takes to rearrange
@@ -39,18 +40,16 @@
 
 namespace interlock::cyclic {
 
-// α of the servo law: the fraction of the force error one step may close. 0.3 leaves room for
-// k_est under-counting the contacts by a factor 3 before the servo overshoots.
-inline constexpr double kServoFraction = 0.3;
+// Steps per block of the pulse: the applied force is held over a block (10 steps of ~4 µs are
+// 1/1000 of a 50 ms pulse) so that World::Run fuses each step's passes with the next's.
+inline constexpr int kPulseBlockSteps = 10;
+
+// The inertial number of a pulse is read from the plate's mean speed over this many windows of
+// the pulse (force_pulse.cc).
+inline constexpr int kInertialWindows = 20;
 
 // The haversine target force at time t of a pulse of duration T from `seat` to `peak` [N].
 double PulseTarget(double t, double duration, double seat, double peak);
-
-// The servo's held vertical velocity [m/s] (negative: down, pressing harder) for the error
-// target − force [N], `contacts` plate contacts of normal stiffness `kn` [N/m] (at least one is
-// assumed), step `dt` [s], clamped to ±max_speed [m/s].
-double ServoVelocity(double target, double force, int contacts, double kn, double dt,
-                     double max_speed);
 
 // I = (|plate_speed| / plate_radius)·diameter / √(pressure / density), SI units.
 double InertialNumber(double plate_speed, double plate_radius, double diameter, double pressure,
@@ -69,31 +68,18 @@ struct InertialGauge {
 // Diameter d50 by mass of the bodies in `group_mask` (mass ∝ r³, one density) [m]; 0 for none.
 double MassMedianDiameter(const World& world, std::uint32_t group_mask);
 
-// Spheres of `group_mask` in the footprint of a flat plate of radius `plate_radius` centred at
-// (x, y) whose top reaches its underside at `underside` [m]: the plate's contacts, counted.
-int ContactsUnder(const World& world, std::uint32_t group_mask, double x, double y,
-                  double plate_radius, double underside);
+// The first cycle's start: the plate, put redrop_gap above the highest stone under it, is pressed
+// down by seating_force until it touches (`first_contact`: its centre height at the first step
+// with a contact force, the rut's zero) and then for pulse_duration more, so that it rests seated
+// when the first pulse begins. Returns "" or why it failed (no contact within max_cycle_time, or
+// the engine's message).
+std::string SeatPlate(World& world, ClumpId plate, const PlateTestOptions& options,
+                      const InertialGauge& gauge, double& first_contact, CycleRecord& r);
 
-// The guided plate under the servo: where it is centred, its radius, its pebbles' radius.
-struct ServoPlate {
-  ClumpId plate = 0;
-  double cx = 0.0, cy = 0.0;     // centre of the footprint [m]
-  double radius = 0.0;           // [m]
-  double pebble_radius = 0.0;    // its underside is its centre height − this [m]
-};
-
-// The first cycle's start: the plate, put `first_drop_height` above the surface, is lowered by
-// the servo towards seating_force (at servo_max_speed until it touches) until its force reaches
-// 90 % of it (the servo nears it from below, and the stones creep away from it); `first_contact`
-// is its centre height at the first step with a contact force.
-// Returns "" or why it failed (max_cycle_time spent, or the engine's message).
-std::string ApproachSeat(World& world, const ServoPlate& p, const PlateTestOptions& options,
-                         const InertialGauge& gauge, double& first_contact, CycleRecord& r);
-
-// One pulse from seating_force through stop_force and back (force_pulse.h), filling r's
-// plate_height (at T/2), peak_force, tracking_error, inertial_number_max, unloaded_height (at
-// T) and unload_duration (T/2). Returns "" or the engine's message.
-std::string PulseCycle(World& world, const ServoPlate& p, const PlateTestOptions& options,
+// One pulse from seating_force through stop_force and back (above), filling r's plate_height (at
+// T/2), peak_force, tracking_error, inertial_number_max, unloaded_height (at T) and
+// unload_duration (T/2). Returns "" or the engine's message.
+std::string PulseCycle(World& world, ClumpId plate, const PlateTestOptions& options,
                        const InertialGauge& gauge, CycleRecord& r);
 
 }  // namespace interlock::cyclic

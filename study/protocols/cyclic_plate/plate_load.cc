@@ -89,13 +89,15 @@ void PlateTestOptions::Validate(const std::string& path, double box_x, double bo
   }
   if (loading == PlateLoading::kForcePulse) {
     if (!(pulse_duration > 0.0)) fail("pulse_duration", pulse_duration, "must be > 0 [s]");
-    if (!(servo_max_speed > 0.0)) fail("servo_max_speed", servo_max_speed, "must be > 0 [m/s]");
+    if (!(pulse_plate_mass > 0.0)) fail("pulse_plate_mass", pulse_plate_mass, "must be > 0 [kg]");
+    if (!guided) {
+      throw InputError(path + "/guided_plate", "false",
+                       "must be true with loading \"force_pulse\" (a free plate pressed by a "
+                       "force tilts on the heave)");
+    }
     if (!(seating_force > 0.0)) {
       fail("seating_force", seating_force,
            "must be > 0 with loading \"force_pulse\": the pulse starts and ends there");
-    }
-    if (!(contact_normal_stiffness > 0.0)) {
-      fail("aggregate/normal_stiffness", contact_normal_stiffness, "must be > 0 [N/m]");
     }
   }
   if (!(max_cycle_time > 0.0)) fail("max_cycle_time", max_cycle_time, "must be > 0 [s]");
@@ -115,7 +117,9 @@ ClumpId AddPlate(World& world, const PlateTestOptions& options, double plate_mas
       world, clumps::LoadingPlate(options.plate_diameter, options.plate_pebble_radius));
   plate_spec.material = kSteelMaterial;
   plate_spec.groups = kPlateGroup;
-  plate_spec.mass = plate_mass * options.plate_inertia_scale;
+  // force_pulse: a light plate whose applied force is the pulse (force_pulse.h).
+  const bool pulse = options.loading == PlateLoading::kForcePulse;
+  plate_spec.mass = pulse ? options.pulse_plate_mass : plate_mass * options.plate_inertia_scale;
   plate_spec.position = {cx, cy, d.upper.z - 2.0 * options.plate_pebble_radius};
   const ClumpId plate = world.AddClump(plate_spec);
   flat = world.clumps().orientation[plate];
@@ -123,7 +127,7 @@ ClumpId AddPlate(World& world, const PlateTestOptions& options, double plate_mas
   // Gravity pulls on the plate's (scaled) mass; the rest of its weight is applied (exactly
   // nothing at scale 1, so that the default run is the one it always was).
   const double gravity_weight = plate_spec.mass * kGravity;
-  const Vec3 weight_top_up = options.plate_inertia_scale == 1.0
+  const Vec3 weight_top_up = options.plate_inertia_scale == 1.0 || pulse
                                  ? Vec3{}
                                  : Vec3{0.0, 0.0, -(options.plate_weight - gravity_weight)};
   world.SetClumpAppliedForce(plate, weight_top_up);
@@ -266,7 +270,6 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
     frames = std::make_unique<FrameFile>(options.frame_stem);
     if (frame_cycles.count(0)) frames->Append(FrameOf(world, 0));
   }
-  const ServoPlate servo{plate, cx, cy, plate_radius, options.plate_pebble_radius};
   // The inertial number's grain size and density: the aggregate's (force_pulse.h).
   const InertialGauge gauge{plate_radius, MassMedianDiameter(world, kAggregateGroup),
                             options.aggregate_density, options.seating_force};
@@ -282,12 +285,11 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
         const double surface =
             HighestTopUnder(world, kAggregateGroup | kGeogridGroup, cx, cy, plate_radius);
         world.SetClumpPose(
-            plate, {cx, cy, surface + options.first_drop_height + options.plate_pebble_radius},
-            flat);
+            plate, {cx, cy, surface + options.redrop_gap + options.plate_pebble_radius}, flat);
         world.Prepare();
-        failure = ApproachSeat(world, servo, options, gauge, first_contact, r);
+        failure = SeatPlate(world, plate, options, gauge, first_contact, r);
       }
-      if (failure.empty()) failure = PulseCycle(world, servo, options, gauge, r);
+      if (failure.empty()) failure = PulseCycle(world, plate, options, gauge, r);
       if (!failure.empty()) {
         result.ok = false;
         result.message = failure;

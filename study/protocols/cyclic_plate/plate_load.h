@@ -23,7 +23,7 @@
 // drop either way.
 //
 // That is the "drop" loading (the default). "force_pulse" instead drives the guided plate's
-// force through a haversine pulse by a servo on its velocity (force_pulse.h): the loading rate is
+// down by a haversine force pulse applied to a light guided plate (force_pulse.h): the loading rate is
 // the pulse's, not the plate's fall.
 //
 // Recorded per cycle: plate centre height and rut, its height after unloading, peak plate
@@ -47,7 +47,7 @@ namespace interlock::cyclic {
 // the declaration's (`interlock describe cyclic_plate`), not repeated here.
 enum class PlateLoading {
   kDrop,        // the plate falls under its weight until stop_force (above)
-  kForcePulse,  // the plate's force follows a haversine pulse, servo-controlled (force_pulse.h)
+  kForcePulse,  // a light plate pressed by a haversine force pulse (force_pulse.h)
 };
 
 struct PlateTestOptions {
@@ -76,14 +76,11 @@ struct PlateTestOptions {
   // dissipation from the contacts' dashpots and friction; PFC3D 4 gave balls 0.7 by default,
   // which makes every cycle quasi-static).
   double local_damping{};
-  // Force pulse only (force_pulse.h): the pulse's duration T [s] and the servo's speed limit
-  // [m/s], which is also the approach speed of the first cycle.
+  // Force pulse only (force_pulse.h): the pulse's duration T [s] and the plate's inertial mass
+  // [kg] (the pulse replaces its weight).
   double pulse_duration{};
-  double servo_max_speed{};
-  // Of the plate–aggregate contact (the aggregate's linear model): the servo's stiffness
-  // estimate and the inertial number's density.
-  double contact_normal_stiffness{};  // kn [N/m]
-  double aggregate_density{};         // [kg/m³]
+  double pulse_plate_mass{};
+  double aggregate_density{};  // the inertial number's density [kg/m³]
   std::vector<int> frame_cycles;     // ParaView frames after these cycles (0: before loading) ...
   std::string frame_stem;            // ... into frame_stem.h5 / .xdmf (study/store/frame_file.h)
   std::vector<int> snapshot_cycles;  // save a World snapshot after these cycles ...

@@ -1,6 +1,6 @@
-// The force-pulse loading and the inertial number (force_pulse.h): the pulse's target, the servo
-// law, the inertial number against a hand calculation, the new options' refusals, and the servo
-// on a tiny specimen.
+// The force-pulse loading and the inertial number (force_pulse.h): the pulse's target, the
+// inertial number against a hand calculation, the new options' refusals, and the plate's contact
+// force following the pulse on a tiny specimen.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,15 +18,13 @@ namespace {
 using cyclic::InertialGauge;
 using cyclic::InertialNumber;
 using cyclic::PulseTarget;
-using cyclic::ServoVelocity;
 
-// The servo's bounds on the tiny specimen. Not yet what a servo should give (a few %): the
-// per-step contact force of a plate on a handful of stones jumps by tens of % as they rattle,
-// and the servo measured 0.72 here (0.4-0.6 on the reduced specimen; docs/cyclic-convergence.md,
-// "Servo tracking"). The bound pins that the servo stays bounded and the run completes; the
-// peak's bound that the pulse reaches stop_force on average.
-constexpr double kTrackingBound = 0.8;
-constexpr double kPeakBound = 0.2;
+// How closely the plate's contact force follows the pulse on the tiny specimen, a hard case: a
+// 100 mm plate on a handful of stones, whose force jumps as each slips. Measured with the 5 kg
+// plate: largest |F − F_target| 0.12 of stop_force, mean peak 1.1 % above it (50 kg: 0.56 and
+// 31 %, the plate's own period there being near the pulse's; 0.5 kg: 0.035 and 0.1 %).
+constexpr double kTrackingBound = 0.2;
+constexpr double kPeakBound = 0.05;
 
 TEST(ForcePulse, HaversineTargetFromSeatToPeakAndBack) {
   EXPECT_DOUBLE_EQ(PulseTarget(0.0, 0.05, 500.0, 10'000.0), 500.0);
@@ -34,16 +32,6 @@ TEST(ForcePulse, HaversineTargetFromSeatToPeakAndBack) {
   EXPECT_DOUBLE_EQ(PulseTarget(0.025, 0.05, 500.0, 10'000.0), 10'000.0);
   EXPECT_NEAR(PulseTarget(0.05, 0.05, 500.0, 10'000.0), 500.0, 1e-9);
   EXPECT_NEAR(PulseTarget(0.07, 0.05, 500.0, 10'000.0), 500.0, 1e-9);  // held after T
-}
-
-TEST(ForcePulse, ServoClosesAFractionOfTheErrorPerStepWithinItsSpeedLimit) {
-  // 4 contacts of 2e7 N/m, dt 1e-5 s: G = 0.3 / (8e7 · 1e-5) = 3.75e-4 m/(s·N).
-  const double v = ServoVelocity(1100.0, 1000.0, 4, 2e7, 1e-5, 10.0);
-  EXPECT_NEAR(v, -cyclic::kServoFraction / (4 * 2e7 * 1e-5) * 100.0, 1e-15);
-  // The step then moves the plate by v·dt and, at the estimated stiffness, closes α of the error.
-  EXPECT_NEAR(-v * 1e-5 * 4 * 2e7, cyclic::kServoFraction * 100.0, 1e-9);
-  EXPECT_GT(ServoVelocity(900.0, 1000.0, 4, 2e7, 1e-5, 10.0), 0.0);  // too hard: up
-  EXPECT_DOUBLE_EQ(ServoVelocity(1e6, 0.0, 0, 2e7, 1e-5, 0.25), -0.25);  // no contact: clamped
 }
 
 TEST(InertialNumber, AsTheFormulaSaysByHand) {
@@ -76,8 +64,11 @@ TEST(ForcePulseOptions, BadValuesAreRefusedAtTheirPointer) {
                     "/test/parameters/pulse_duration"));
   EXPECT_TRUE(Names(CheckOf({{"loading", "force_pulse"}, {"pulse_duration", -0.05}}),
                     "/test/parameters/pulse_duration"));
-  EXPECT_TRUE(Names(CheckOf({{"loading", "force_pulse"}, {"servo_max_speed", 0.0}}),
-                    "/test/parameters/servo_max_speed"));
+  EXPECT_TRUE(Names(CheckOf({{"loading", "force_pulse"}, {"pulse_plate_mass", 0.0}}),
+                    "/test/parameters/pulse_plate_mass"));
+  // A free clump pressed by a force would tilt on the heave: the pulse needs the guided plate.
+  EXPECT_TRUE(Names(CheckOf({{"loading", "force_pulse"}, {"guided_plate", false}}),
+                    "/test/parameters/guided_plate"));
   // The pulse starts and ends at the seating force: it cannot be 0 (a drop's "lifted free").
   EXPECT_TRUE(Names(CheckOf({{"loading", "force_pulse"}, {"seating_force", 0.0}}),
                     "/test/parameters/seating_force"));
@@ -86,13 +77,13 @@ TEST(ForcePulseOptions, BadValuesAreRefusedAtTheirPointer) {
 
 // A tiny unstabilized layer (2 x 1 periods of BM70, 100 mm thick: a few hundred spheres) under a
 // 100 mm plate pulsed 3 times from 250 N to 5 kN.
-TEST(ForcePulse, ServoTracksThePulseOnATinySpecimen) {
+TEST(ForcePulse, ThePlatesForceFollowsThePulseOnATinySpecimen) {
   const nlohmann::json p = {{"stabilized", false},      {"dmax_over_rib", 0.7},
                             {"periods_x", 2},           {"periods_y", 1},
                             {"layer_thickness", 0.1},   {"lifts", 2},
                             {"geogrid_lift", 1},        {"plate_diameter", 0.1},
                             {"plate_weight", 6250.0},   {"stop_force", 5000.0},
-                            {"cycles", 3},              {"loading", "force_pulse"},
+                            {"cycles", 3},              {"loading", "force_pulse"},  {"pulse_plate_mass", 5},
                             {"max_settle_time", 0.5},   {"max_compaction_time", 0.5}};
   const auto test = MakeVirtualTest("cyclic_plate");
   ASSERT_TRUE(test->Check(p, "/test/parameters").empty());
@@ -103,7 +94,7 @@ TEST(ForcePulse, ServoTracksThePulseOnATinySpecimen) {
   EXPECT_GT(m.at("rut"), 0.0);
   EXPECT_GT(m.at("inertial_number_max"), 0.0);
   EXPECT_LE(m.at("inertial_number_median"), m.at("inertial_number_max"));
-  EXPECT_LT(m.at("servo_tracking_error"), kTrackingBound) << m.at("servo_tracking_error");
+  EXPECT_LT(m.at("pulse_tracking_error"), kTrackingBound) << m.at("pulse_tracking_error");
   EXPECT_NEAR(m.at("peak_force_mean") / 5000.0, 1.0, kPeakBound);
 }
 
