@@ -199,7 +199,16 @@ void DeclareSpecimen(OptionSet<O>& s) {
 }
 
 void DeclareLoading(OptionSet<O>& s) {
-  s.Integer("cycles", &O::cycles, "", 500, 1, 1'000'000, "plate drops")
+  s.String("loading", &O::loading, "drop", {"drop", "force_pulse"},
+           "drop: the plate falls under its weight until stop_force (thesis §5.3.2); force_pulse: "
+           "a light guided plate is pressed by a haversine force pulse from seating_force to "
+           "stop_force and back (force_pulse.h)")
+      // 0.05 s: docs/cyclic-convergence.md (the rut with 0.1 s against 0.05 s).
+      .Number("pulse_duration", &O::pulse_duration, "s", 0.05, R::OpenClosed(0, 100),
+              "force_pulse: duration T of one pulse; the loading rate is set by it")
+      .Number("pulse_plate_mass", &O::pulse_plate_mass, "kg", 5, R::OpenClosed(0, 1e6),
+              "force_pulse: the plate's inertial mass (its force is the pulse, not its weight)")
+      .Integer("cycles", &O::cycles, "", 500, 1, 1'000'000, "plate drops (or pulses)")
       .Number("plate_diameter", &O::plate_diameter, "m", 0.3, R::OpenClosed(0, 100),
               "the loading plate")
       .Number("plate_pebble_radius", &O::plate_pebble_radius, "m", 0.01, R::OpenClosed(0, 1),
@@ -405,6 +414,10 @@ cy::SpecimenSpec SpecimenSpecOf(const CyclicPlateOptions& o) {
 
 cy::PlateTestOptions PlateTestOptionsOf(const CyclicPlateOptions& o) {
   cy::PlateTestOptions l;
+  l.loading = o.loading == "force_pulse" ? cy::PlateLoading::kForcePulse : cy::PlateLoading::kDrop;
+  l.pulse_duration = o.pulse_duration;
+  l.pulse_plate_mass = o.pulse_plate_mass;
+  l.aggregate_density = o.aggregate.density;
   l.cycles = o.cycles;
   l.plate_diameter = o.plate_diameter;
   l.plate_pebble_radius = o.plate_pebble_radius;
