@@ -406,6 +406,15 @@ void RunNloptSearch(const StudySpec& spec, const std::string& metric, Evaluator&
   const opt::SearchSummary summary =
       search.Minimize(objective, ToDesignSpace(spec), x0, constraints);
   outcome.termination = summary.message;
+  if (!calibrate && !summary.best_point.empty()) {
+    // The search's line names the objective in the unit people read (a rut in mm), as the
+    // progress line does; the optimizer itself knows no units.
+    const std::string raw = fmt::format("best value {}", summary.best_value);
+    if (const std::size_t at = outcome.termination.find(raw); at != std::string::npos) {
+      outcome.termination.replace(at, raw.size(),
+                                  "best " + evaluator.ObjectiveText(summary.best_value));
+    }
+  }
   const EvaluationRecord* best = evaluator.best();
   if (calibrate && best && best->status == EvaluationStatus::kOk &&
       std::abs(Evaluator::MetricMean(*best, metric) - target) <= tolerance * std::abs(target)) {
