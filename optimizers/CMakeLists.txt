@@ -18,6 +18,7 @@ else()
 endif()
 
 add_library(interlock_optimizers STATIC
+  least_squares_uncertainty.cc
   design_space.cc
   doe.cc
   nlopt_search.cc

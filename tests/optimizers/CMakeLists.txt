@@ -7,6 +7,7 @@ add_executable(optimizer_tests
   search_options_test.cc
   nlopt_search_test.cc
   gaussian_process_test.cc
+  least_squares_uncertainty_test.cc
   expected_improvement_test.cc
   surrogate_search_test.cc
 )
