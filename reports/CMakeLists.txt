@@ -5,6 +5,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 add_library(interlock_reports
   tables.cc
+  calibration_report.cc
   cyclic_table.cc
   fidelity_check.cc
   record_stats.cc
@@ -24,6 +25,6 @@ add_library(interlock_reports
 )
 target_include_directories(interlock_reports PUBLIC ${PROJECT_SOURCE_DIR})
 # interlock_study: the registry makes the study's test by name for its metrics' units.
-target_link_libraries(interlock_reports PUBLIC interlock_store interlock_config interlock_lab_metrics
+target_link_libraries(interlock_reports PUBLIC interlock_optimizers interlock_store interlock_config interlock_lab_metrics
                       interlock_study interlock_geogrid fmt::fmt
                       PRIVATE Eigen3::Eigen PkgConfig::CAIRO)

@@ -1,5 +1,7 @@
 #include "reports/tables.h"
 
+#include "reports/calibration_report.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -236,7 +238,9 @@ void WriteSummary(const ResultStore& store, const StudySpec* spec,
     md.Print("\nObjective {:.8g} (standard deviation {:.3g}, standard error {:.3g} over {} "
              "replicates)\n",
              e.objective, e.std_dev, e.std_error, e.replicates.size());
-    if (spec && spec->kind == StudyKind::kCalibrate) {
+    if (spec && spec->kind == StudyKind::kCalibrate && !spec->calibrate.targets.empty()) {
+      md.Print("{}", CalibrationReportMarkdown(*spec, evaluations, best));
+    } else if (spec && spec->kind == StudyKind::kCalibrate) {
       const double target = spec->calibrate.target;
       const double achieved = e.objective;
       md.Print("\n## Calibration\n\n| metric | target | achieved | relative error | tolerance "

@@ -45,6 +45,7 @@ add_library(interlock_study
   protocols/cyclic_plate/specimen_file.cc
   runner/design_space_check.cc
   runner/evaluator.cc
+  runner/multi_target_calibration.cc
   runner/prerun_constraints.cc
   runner/progress.cc
   runner/study_design.cc

@@ -15,6 +15,7 @@ configure_file(study_schema_text.h.in
 find_package(nlohmann_json REQUIRED)
 
 add_library(interlock_config STATIC
+  calibration_targets.cc
   config_error.cc
   config_file.cc
   json_limits.cc

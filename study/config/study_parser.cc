@@ -7,6 +7,7 @@
 #include <set>
 
 #include "study/text/closest_name.h"
+#include "study/config/calibration_targets.h"
 #include "study/config/config_file.h"
 #include "study/text/json_text.h"
 #include "optimizers/nlopt_algorithms.h"
@@ -557,7 +558,10 @@ StudySpec ParseStudy(const json& document, std::vector<ConfigIssue>& issues, boo
     spec.calibrate.metric = c.String("metric");
     spec.calibrate.target = c.Double("target", 0.0);
     spec.calibrate.tolerance_rel = c.Double("tolerance_rel", spec.calibrate.tolerance_rel);
-    if (spec.calibrate.target == 0.0) {
+    spec.calibrate.jacobian_step = c.Double("jacobian_step", spec.calibrate.jacobian_step);
+    if (c.Has("targets")) {
+      spec.calibrate.targets = ParseCalibrationTargets(c.Get("targets"), spec.test, issues);
+    } else if (spec.calibrate.target == 0.0) {
       issues.push_back(
           {"/calibrate/target", "0", "must not be 0: tolerance_rel is relative to the target"});
     }

@@ -120,11 +120,24 @@ struct ObjectiveSpec {
   ObjectiveSense sense = ObjectiveSense::kMinimize;
 };
 
-// Calibration: find the design whose metric matches target within tolerance_rel.
+// One measured laboratory target of a multi-target calibration (calibration_targets.h).
+struct CalibrationTargetSpec {
+  std::string name;         // unique; default TEST/METRIC
+  std::string test;         // virtual test; default the study's test
+  nlohmann::json parameters = nlohmann::json::object();  // the test's, before the variables
+  std::string metric;
+  double value = 0.0;        // measured, in the metric's unit
+  double uncertainty = 0.0;  // standard deviation, > 0 (uncertainty_rel x |value| when given so)
+};
+
+// Calibration: find the design whose metric matches target within tolerance_rel; or, with
+// `targets`, the design that fits several targets by weighted least squares.
 struct CalibrateSpec {
   std::string metric;
   double target = 0.0;          // in the metric's unit
   double tolerance_rel = 0.01;  // |metric - target| <= tolerance_rel * |target| counts as met
+  std::vector<CalibrationTargetSpec> targets;  // empty: the single-target form above
+  double jacobian_step = 0.01;  // targets: finite-difference step, fraction of each variable
 };
 
 // Replicates of each evaluation with different seeds (noise of the packing).

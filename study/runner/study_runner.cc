@@ -18,6 +18,7 @@
 #include "study/protocols/registry.h"
 #include "study/runner/design_space_check.h"
 #include "study/runner/evaluator.h"
+#include "study/runner/multi_target_calibration.h"
 #include "study/runner/prerun_constraints.h"
 #include "study/runner/progress.h"
 #include "study/runner/study_design.h"
@@ -261,6 +262,12 @@ void CheckPrerunFeasibility(const StudySpec& spec, const PrerunConstraints& prer
 }  // namespace
 
 void CheckBeforeRun(const StudySpec& spec) {
+  if (!spec.calibrate.targets.empty()) {
+    if (std::vector<ConfigIssue> issues = CheckCalibrationTargets(spec); !issues.empty()) {
+      throw ConfigError("", std::move(issues));
+    }
+    return;
+  }
   // The test, the variables' paths, and the test's Check() at the start point and at every
   // value of every design variable (design_space_check.h).
   std::vector<ConfigIssue> issues = CheckTestParameters(spec);
@@ -553,6 +560,17 @@ StudyOutcome RunStudy(const StudySpec& given, const std::string& config_text,
                     options.progress, options.progress_interval_s);
   LocalTaskRunner local_runner(options.jobs);
   TaskRunner& runner = options.task_runner ? *options.task_runner : local_runner;
+  if (!spec.calibrate.targets.empty()) {
+    StudyOutcome outcome;
+    RunMultiTargetCalibration(spec, runner, *store, progress, outcome);
+    store->Finish(NowIso8601());
+    progress.Finish(outcome.evaluations, fmt::format("misfit {:.4g}", outcome.best_value));
+    outcome.metric = "misfit";
+    outcome.store_path = store->path();
+    outcome.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return outcome;
+  }
   Evaluator evaluator(spec, runner, *store, metric, maximize, progress);
   std::optional<EvaluationCache> cache;
   if (!options.cache_dir.empty()) evaluator.set_cache(&cache.emplace(options.cache_dir));

@@ -30,15 +30,23 @@ double RastriginFunction(const std::vector<double>& x) {
   return s;
 }
 
+double LinearFunction(const std::vector<double>& weights, const std::vector<double>& x) {
+  double s = 0.0;
+  for (std::size_t k = 0; k < x.size(); ++k) s += (k < weights.size() ? weights[k] : 1.0) * x[k];
+  return s;
+}
+
 const OptionSet<AnalyticOptions>& AnalyticOptionSet() {
   using O = AnalyticOptions;
   static const OptionSet<O> set =
       OptionSet<O>("closed-form objectives for testing the study machinery")
-          .String("function", &O::function, "", {"sphere", "rosenbrock", "rastrigin"},
-                  "the function (required)")
+          .String("function", &O::function, "", {"sphere", "rosenbrock", "rastrigin", "linear"},
+                  "the function (required; linear: the weights' dot product with x)")
           .NumberList("x", &O::x, "", OptionRange::Any(), "the point")
           .IndexedNumbers("x", &O::coordinate_keys, "", OptionRange::Any(),
                           "the point's coordinates, one key (design variable) each")
+          .NumberList("weights", &O::weights, "", OptionRange::Any(),
+                      "linear: the coefficients of x's coordinates (missing ones: 1)")
           .Number("noise_std", &O::noise_std, "", 0.0, OptionRange::NonNegative(),
                   "standard deviation of the noise added to the value, drawn from the seed")
           .Number("delay_s", &O::delay_s, "s", 0.0, OptionRange::Closed(0, 60),
@@ -50,6 +58,10 @@ const OptionSet<AnalyticOptions>& AnalyticOptionSet() {
             if (o.x.empty() && o.coordinate_keys.empty()) {
               issues->push_back({pointer + "/x", "",
                                  "required: a non-empty 'x' or the coordinates x0, x1, ..."});
+            }
+            if (!o.weights.empty() && o.function != "linear") {
+              issues->push_back({pointer + "/weights", nlohmann::json(o.weights).dump(),
+                                 "only used by function \"linear\""});
             }
             if (!o.x.empty() && !o.coordinate_keys.empty()) {
               issues->push_back({pointer + "/x", nlohmann::json(o.x).dump(),
@@ -76,8 +88,9 @@ TestOutcome AnalyticTest::RunWith(const AnalyticOptions& o, std::uint64_t seed) 
   TestOutcome out;
   const std::vector<double>& x = o.x;
   const std::string& f = o.function;
-  double value = f == "sphere" ? SphereFunction(x)
+  double value = f == "sphere"       ? SphereFunction(x)
                  : f == "rosenbrock" ? RosenbrockFunction(x)
+                 : f == "linear"     ? LinearFunction(o.weights, x)
                                      : RastriginFunction(x);
   const double noise_std = o.noise_std;
   if (noise_std > 0.0) {

@@ -20,6 +20,7 @@ struct AnalyticOptions {
   std::string function;            // required
   std::vector<double> x;           // the point; after Resolve() also when given as x0, x1, ...
   std::vector<double> coordinate_keys;  // x0, x1, ... (empty after Resolve())
+  std::vector<double> weights;     // linear: coefficients; missing ones are 1
   double noise_std;
   double delay_s;
 };
@@ -45,5 +46,8 @@ class AnalyticTest : public TypedVirtualTest<AnalyticOptions> {
 double SphereFunction(const std::vector<double>& x);
 double RosenbrockFunction(const std::vector<double>& x);
 double RastriginFunction(const std::vector<double>& x);
+// Σ w_k x_k (a missing weight is 1): residuals linear in the variables, whose least-squares
+// solution and covariance are known by hand (multi-target calibration tests).
+double LinearFunction(const std::vector<double>& weights, const std::vector<double>& x);
 
 }  // namespace interlock
