@@ -8,6 +8,7 @@ add_executable(config_tests
   config/config_schema_validator_test.cc
   config/config_schema_suite_test.cc
   config/config_study_parser_test.cc
+  config/calibration_targets_test.cc
   config/config_examples_test.cc
   config/json_limits_test.cc
 )
@@ -149,6 +150,7 @@ gtest_discover_tests(repose_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 # runner_tests: configs, search, store and reports through the runner's API.
 add_executable(runner_tests
   runner/study_runner_test.cc
+  runner/multi_target_calibration_test.cc
   runner/optimize_stages_test.cc
   runner/surrogate_study_test.cc
   runner/surrogate_confirm_test.cc
