@@ -1,6 +1,7 @@
 # tests/reports/: the plots, the HTML page (loaded in headless Chromium when it is installed)
 # and their helpers.
 add_executable(report_tests
+  calibration_report_test.cc
   chart_test.cc
   csv_tables_test.cc
   cyclic_plots_test.cc

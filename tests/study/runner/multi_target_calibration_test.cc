@@ -61,6 +61,17 @@ TEST(MultiTargetCalibration, TargetsOfTheSumAloneNameBothVariablesUndetermined) 
   EXPECT_FALSE(a.uncertainty.determined[1]);
 }
 
+TEST(MultiTargetCalibration, ResumeRecomputesNothingAndFindsTheSameBest) {
+  const std::string dir = TempDir("mt-resume");
+  const std::string text = TwoTargets("[1, -1]", 1.0);
+  const StudyOutcome first = RunText(text, dir);
+  const StudyOutcome again = RunText(text, dir, OpenMode::kResume);
+  EXPECT_EQ(again.computed, 0);
+  EXPECT_EQ(again.reused, first.evaluations);
+  EXPECT_EQ(again.best_point, first.best_point);
+  EXPECT_EQ(again.best_value, first.best_value);
+}
+
 // Two targets at the same test and parameters share one run per evaluation: the store's first
 // evaluation ran each distinct run once (here: two targets, one run).
 TEST(MultiTargetCalibration, TwoMetricsOfOneRunShareIt) {
