@@ -140,6 +140,14 @@ std::string CalibrateHtml(const ResultStore& store, const StudySpec& spec) {
   const std::int64_t best = store.best_index();
   if (best < 0) return "<p>No evaluation has succeeded yet.</p>\n";
   const EvaluationRecord& e = store.evaluations().at(static_cast<std::size_t>(best));
+  if (!spec.calibrate.targets.empty()) {
+    // Several targets: no tolerance to meet; the residuals and intervals are in summary.md.
+    return html::Table({"targets", "misfit (sum of squared residuals)", "parameters found"},
+                       {{std::to_string(spec.calibrate.targets.size()), Significant(e.objective),
+                         DesignVariablesText(spec, e)}}) +
+           "<p class=\"note\">Each target's residual and the parameters' 95 % intervals: "
+           "summary.md, \"Calibration to several targets\".</p>\n";
+  }
   const double target = spec.calibrate.target;
   const double error = target != 0.0 ? (e.objective - target) / std::abs(target) : std::nan("");
   const bool met = std::abs(error) <= spec.calibrate.tolerance_rel;
