@@ -184,6 +184,12 @@ class TargetEvaluator {
 
 std::vector<ConfigIssue> CheckCalibrationTargets(const StudySpec& spec) {
   std::vector<ConfigIssue> issues;
+  if (!spec.replicates.common_random_numbers) {
+    // The Jacobian's differences of neighbouring points would be mostly the packing's noise.
+    issues.push_back({"/replicates/common_random_numbers", "false",
+                      "a multi-target calibration runs every point with the same seeds (its "
+                      "Jacobian differences need the same noise at each point): remove it"});
+  }
   for (std::size_t k = 0; k < spec.calibrate.targets.size(); ++k) {
     const CalibrationTargetSpec& t = spec.calibrate.targets[k];
     const std::string at = ChildPointer("/calibrate/targets", k);

@@ -4,7 +4,8 @@
 //   S(x) = sum_i r_i^2,  r_i = (sim_i(x) - value_i) / uncertainty_i
 // (the nonlinear least squares of Dakota's calibration with several responses). One evaluation
 // runs each distinct (test, parameters) pair once per replicate, shared by every target that
-// reads it, all as one batch for the task runner (--jobs, MPI ranks). Its record keeps each
+// reads it, all as one batch for the task runner (--jobs, MPI ranks); replicate r has seed
+// base_seed + r at every point (common random numbers, required). Its record keeps each
 // target's simulated value as a metric named after the target, and S as the objective.
 //
 // After the search, the Jacobian of the simulated values at the best point is taken by central

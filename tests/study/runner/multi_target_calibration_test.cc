@@ -89,12 +89,12 @@ TEST(MultiTargetCalibration, TwoMetricsOfOneRunShareIt) {
   EXPECT_DOUBLE_EQ(first.replicates[0].metrics.at("analytic/x_norm"), 1.0);
 }
 
-std::vector<ConfigIssue> IssuesOf(const std::string& targets) {
+std::vector<ConfigIssue> IssuesOf(const std::string& targets, const std::string& more = "") {
   const std::string text = R"({"name": "bad", "kind": "calibrate",
     "test": {"name": "analytic", "parameters": {"function": "linear"}},
     "design": {"variables": [{"name": "x0", "lower": -1, "upper": 1}]},
     "search": {"algorithm": "LN_BOBYQA", "maxeval": 5},
-    "calibrate": {"targets": )" + targets + "}}";
+    "calibrate": {"targets": )" + targets + "}" + more + "}";
   try {
     CheckBeforeRun(Parse(text));
   } catch (const ConfigError& e) {
@@ -116,6 +116,10 @@ TEST(MultiTargetCalibration, RefusesUnknownTestsMetricsAndParametersWithTheirPoi
       R"([{"metric": "value", "value": 1, "uncertainty": 1, "parameters": {"delay_s": -1}}])");
   ASSERT_FALSE(parameters.empty());
   EXPECT_EQ(parameters[0].pointer, "/calibrate/targets/0/parameters/delay_s");
+  const auto seeds = IssuesOf(R"([{"metric": "value", "value": 1, "uncertainty": 1}])",
+                              R"(, "replicates": {"count": 2, "common_random_numbers": false})");
+  ASSERT_EQ(seeds.size(), 1u);
+  EXPECT_EQ(seeds[0].pointer, "/replicates/common_random_numbers");
 }
 
 }  // namespace
