@@ -15,6 +15,7 @@
 #include "study/protocols/registry.h"
 #include "study/runner/design_space_check.h"
 #include "study/runner/mpi_session.h"
+#include "study/runner/multi_target_calibration.h"
 #include "app/study_report.h"
 #include "study/runner/study_runner.h"
 #include "study/runner/task_runner.h"
@@ -40,7 +41,9 @@ struct RunArgs {
 void AddTestIssues(const StudySpec& spec, std::vector<ConfigIssue>& issues) {
   std::vector<ConfigIssue> more;
   try {
-    more = CheckTestParameters(spec);
+    // A multi-target calibration's tests are its targets' (multi_target_calibration.h).
+    more = spec.calibrate.targets.empty() ? CheckTestParameters(spec)
+                                          : CheckCalibrationTargets(spec);
   } catch (const std::exception&) {
     return;  // a document the parser refused may not hold the shapes the test checks read
   }
