@@ -82,7 +82,9 @@ CalibrationAnalysis AnalyzeCalibration(const StudySpec& spec,
                           Mean(*left, targets[i].name, nullptr)) / dx;
     }
   }
-  for (const CalibrationTargetSpec& t : targets) weights.push_back(1.0 / (t.uncertainty * t.uncertainty));
+  for (const CalibrationTargetSpec& t : targets) {
+    weights.push_back(1.0 / (t.uncertainty * t.uncertainty));
+  }
   if (a.have_jacobian) a.uncertainty = optimizers::AnalyzeLeastSquares(a.jacobian, weights, scales);
   return a;
 }
@@ -126,7 +128,8 @@ std::string CalibrationReportMarkdown(const StudySpec& spec,
   for (std::size_t j = 0; j < a.point.size(); ++j) {
     md += "| " + spec.design.variables[j].name + " |";
     for (std::size_t k = 0; k < a.point.size(); ++k) {
-      md += std::isnan(u.correlation[j][k]) ? " — |" : fmt::format(" {:.3f} |", u.correlation[j][k]);
+      const double c = u.correlation[j][k];
+      md += std::isnan(c) ? " — |" : fmt::format(" {:.3f} |", c);
     }
     md += "\n";
   }
