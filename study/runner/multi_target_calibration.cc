@@ -190,6 +190,18 @@ std::vector<ConfigIssue> CheckCalibrationTargets(const StudySpec& spec) {
                       "a multi-target calibration runs every point with the same seeds (its "
                       "Jacobian differences need the same noise at each point): remove it"});
   }
+  // Not read by this search: refused rather than silently dropped.
+  if (!spec.search.constraints.empty()) {
+    issues.push_back({"/search/constraints", CompactJson(spec.document["search"]["constraints"]),
+                      "not supported with calibrate/targets (a target is a soft constraint: "
+                      "give the bound as a target with its uncertainty)"});
+  }
+  if (spec.search.initial_design.points > 0) {
+    issues.push_back({"/search/initial_design",
+                      CompactJson(spec.document["search"]["initial_design"]),
+                      "not supported with calibrate/targets (the search starts at the "
+                      "variables' initial values)"});
+  }
   for (std::size_t k = 0; k < spec.calibrate.targets.size(); ++k) {
     const CalibrationTargetSpec& t = spec.calibrate.targets[k];
     const std::string at = ChildPointer("/calibrate/targets", k);

@@ -122,5 +122,22 @@ TEST(MultiTargetCalibration, RefusesUnknownTestsMetricsAndParametersWithTheirPoi
   EXPECT_EQ(seeds[0].pointer, "/replicates/common_random_numbers");
 }
 
+TEST(MultiTargetCalibration, RefusesSearchOptionsItWouldNotRead) {
+  const std::string text = R"({"name": "bad", "kind": "calibrate",
+    "test": {"name": "analytic", "parameters": {"function": "linear"}},
+    "design": {"variables": [{"name": "x0", "lower": -1, "upper": 1}]},
+    "search": {"algorithm": "LN_COBYLA", "maxeval": 5, "initial_design": {"method": "latin_hypercube", "points": 4},
+               "constraints": [{"metric": "x_norm", "upper": 1}]},
+    "calibrate": {"targets": [{"metric": "value", "value": 1, "uncertainty": 1}]}})";
+  try {
+    CheckBeforeRun(Parse(text));
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    ASSERT_EQ(e.issues().size(), 2u);
+    EXPECT_EQ(e.issues()[0].pointer, "/search/constraints");
+    EXPECT_EQ(e.issues()[1].pointer, "/search/initial_design");
+  }
+}
+
 }  // namespace
 }  // namespace interlock
