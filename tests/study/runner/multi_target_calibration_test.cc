@@ -126,7 +126,8 @@ TEST(MultiTargetCalibration, RefusesSearchOptionsItWouldNotRead) {
   const std::string text = R"({"name": "bad", "kind": "calibrate",
     "test": {"name": "analytic", "parameters": {"function": "linear"}},
     "design": {"variables": [{"name": "x0", "lower": -1, "upper": 1}]},
-    "search": {"algorithm": "LN_COBYLA", "maxeval": 5, "initial_design": {"method": "latin_hypercube", "points": 4},
+    "search": {"algorithm": "LN_COBYLA", "maxeval": 5,
+               "initial_design": {"method": "latin_hypercube", "points": 4},
                "constraints": [{"metric": "x_norm", "upper": 1}]},
     "calibrate": {"targets": [{"metric": "value", "value": 1, "uncertainty": 1}]}})";
   try {
