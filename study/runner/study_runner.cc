@@ -329,6 +329,11 @@ std::int64_t PlannedEvaluations(const StudySpec& spec, const opt::DesignPoints& 
   if (spec.kind == StudyKind::kOptimize) {
     planned += spec.confirm.best + static_cast<std::int64_t>(spec.confirm.references.size());
   }
+  // A multi-target calibration also steps every variable both ways for its Jacobian (at most
+  // 2 evaluations per variable, fewer at a bound).
+  if (spec.kind == StudyKind::kCalibrate && !spec.calibrate.targets.empty()) {
+    planned += 2 * static_cast<std::int64_t>(spec.design.variables.size());
+  }
   return planned;
 }
 
