@@ -41,6 +41,25 @@ struct Png {
   }
 };
 
+// A scale bar of ScaleBarLength(width_m), drawn `scale` pixels per metre with its right end at
+// (right, y), labelled in mm.
+void ScaleBar(Png& png, double scale, double width_m, double right, double y) {
+  const double bar = ScaleBarLength(width_m);
+  const double left = right - bar * scale;
+  cairo_set_source_rgb(png.cr, 0.1, 0.1, 0.1);
+  cairo_set_line_width(png.cr, 3.0);
+  cairo_move_to(png.cr, left, y);
+  cairo_line_to(png.cr, right, y);
+  cairo_stroke(png.cr);
+  cairo_set_line_width(png.cr, 1.5);
+  for (const double x : {left, right}) {
+    cairo_move_to(png.cr, x, y - 6);
+    cairo_line_to(png.cr, x, y + 6);
+    cairo_stroke(png.cr);
+  }
+  png.Label(fmt::format("{:.0f} mm", 1e3 * bar), left, y - 9, 12);
+}
+
 Rgb KindColor(std::int64_t kind) {
   switch (kind) {
     case 0: return {0.62, 0.55, 0.45};  // aggregate: stone
@@ -58,6 +77,14 @@ Rgb Diverging(double t) {
 }
 
 }  // namespace
+
+double ScaleBarLength(double width_m) {
+  double bar = 0.01;
+  for (const double candidate : {0.02, 0.05, 0.1, 0.2, 0.5}) {
+    if (candidate <= 0.2 * width_m) bar = candidate;
+  }
+  return bar;
+}
 
 void RenderCrossSectionPng(const Frame& f, const std::string& title, const std::string& path) {
   const double y_plane = 0.5 * (f.lower[1] + f.upper[1]);
@@ -94,6 +121,7 @@ void RenderCrossSectionPng(const Frame& f, const std::string& title, const std::
     cairo_pattern_destroy(shade);
   }
   png.Label(title, 30, 24);
+  ScaleBar(png, scale, length, width - 30.0, 44.0);
   png.Label(fmt::format("vertical section y = {:.3f} m; box {:.3f} m wide; stone, geogrid (orange), "
                         "plate (grey); cycle {}", y_plane, length, f.label),
             30, height - 12, 12);
@@ -128,6 +156,7 @@ bool RenderGeogridPng(const Frame& f, const std::string& title, const std::strin
     cairo_stroke(png.cr);
   }
   png.Label(title, 30, 24);
+  ScaleBar(png, scale, lx, width - 30.0, height - 30.0);
   // Colour bar.
   for (int k = 0; k < 200; ++k) {
     const Rgb c = Diverging(k / 99.5 - 1.0);

@@ -17,4 +17,8 @@ void RenderCrossSectionPng(const Frame& frame, const std::string& title, const s
 // Returns false (and writes nothing) when the frame has no geogrid.
 bool RenderGeogridPng(const Frame& frame, const std::string& title, const std::string& path);
 
+// The renders' scale bar [m]: the longest of 10, 20, 50, 100, 200 and 500 mm that fits in a
+// fifth of a view `width_m` wide (at least 10 mm).
+double ScaleBarLength(double width_m);
+
 }  // namespace interlock::plots

@@ -76,5 +76,15 @@ TEST(FrameFile, RefusesAFileThatIsNotAFrameFile) {
   std::filesystem::remove(path);
 }
 
+// The renders' scale bar: a round length a fifth of the view or less (the demo's 0.24 m box
+// gets 20 mm, the thesis's 1.8 m box 200 mm), never below 10 mm.
+TEST(SpecimenRender, ScaleBarIsARoundLengthAFifthOfTheViewOrLess) {
+  EXPECT_DOUBLE_EQ(plots::ScaleBarLength(0.24), 0.02);
+  EXPECT_DOUBLE_EQ(plots::ScaleBarLength(0.25), 0.05);
+  EXPECT_DOUBLE_EQ(plots::ScaleBarLength(1.8), 0.2);
+  EXPECT_DOUBLE_EQ(plots::ScaleBarLength(0.02), 0.01);
+  EXPECT_DOUBLE_EQ(plots::ScaleBarLength(100.0), 0.5);
+}
+
 }  // namespace
 }  // namespace interlock
