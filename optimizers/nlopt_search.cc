@@ -289,8 +289,10 @@ SearchSummary Summarize(const SearchOptions& options, const SearchState& state,
                                  TerminationName(termination), summary.evaluations);
   if (!nlopt_message.empty()) text += fmt::format(" ({})", nlopt_message);
   if (state.have_best) {
-    text +=
-        fmt::format("; best value {} at {}", summary.best_value, FormatPoint(summary.best_point));
+    const std::string value = options.describe_value
+                                  ? options.describe_value(summary.best_value)
+                                  : fmt::format("value {}", summary.best_value);
+    text += fmt::format("; best {} at {}", value, FormatPoint(summary.best_point));
     if (!summary.feasible) {
       text +=
           fmt::format("; no feasible point seen (largest constraint {})", summary.max_constraint);

@@ -130,6 +130,9 @@ struct SearchOptions {
   std::uint64_t seed = 1;
   // A constraint value up to this counts as satisfied [constraint's unit] (>= 0).
   double constraint_tolerance = 1e-8;
+  // How the summary's line names its best_value (the caller knows the metric, its unit and the
+  // sense: "rut 5.725 mm"). Unset: "value <v>".
+  std::function<std::string(double)> describe_value;
 
   // Throws std::invalid_argument naming the field: unknown or gradient-based algorithm, a
   // local_algorithm missing, unneeded or not local, constraints (constraint_count > 0) with an

@@ -110,6 +110,10 @@ class Evaluator {
   // "rut 9.544 mm": the objective's metric and a value of it in the unit people read (a length
   // in mm), for progress lines; the store keeps SI.
   std::string ObjectiveText(double value) const;
+  // The same of a value as the search minimizes it (negated for a maximized objective).
+  std::string MinimizedValueText(double minimized) const {
+    return ObjectiveText(maximize_ ? -minimized : minimized);
+  }
 
  private:
   void Consider(const EvaluationRecord& r);

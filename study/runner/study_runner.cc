@@ -400,7 +400,13 @@ void RunNloptSearch(const StudySpec& spec, const std::string& metric, Evaluator&
     evaluator.EvaluateBatch(InitialDesign(spec, prerun), "design");
     if (evaluator.best()) x0 = evaluator.best()->point;
   }
-  const opt::NloptSearch search(ToSearchOptions(spec.search));
+  opt::SearchOptions search_options = ToSearchOptions(spec.search);
+  if (!calibrate) {
+    search_options.describe_value = [&evaluator](double minimized) {
+      return evaluator.MinimizedValueText(minimized);
+    };
+  }
+  const opt::NloptSearch search(search_options);
   const double tolerance = spec.calibrate.tolerance_rel;
   opt::Objective objective = [&](const std::vector<double>& x) {
     const EvaluationRecord& r = evaluator.Evaluate(x, "search");
@@ -418,15 +424,6 @@ void RunNloptSearch(const StudySpec& spec, const std::string& metric, Evaluator&
   const opt::SearchSummary summary =
       search.Minimize(objective, ToDesignSpace(spec), x0, constraints);
   outcome.termination = summary.message;
-  if (!calibrate && !summary.best_point.empty()) {
-    // The search's line names the objective in the unit people read (a rut in mm), as the
-    // progress line does; the optimizer itself knows no units.
-    const std::string raw = fmt::format("best value {}", summary.best_value);
-    if (const std::size_t at = outcome.termination.find(raw); at != std::string::npos) {
-      outcome.termination.replace(at, raw.size(),
-                                  "best " + evaluator.ObjectiveText(summary.best_value));
-    }
-  }
   const EvaluationRecord* best = evaluator.best();
   if (calibrate && best && best->status == EvaluationStatus::kOk &&
       std::abs(Evaluator::MetricMean(*best, metric) - target) <= tolerance * std::abs(target)) {

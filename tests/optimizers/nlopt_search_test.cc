@@ -5,6 +5,7 @@
 #include "optimizers/nlopt_search.h"
 
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
@@ -142,6 +143,21 @@ TEST(NloptSearch, MaxevalIsHonouredByEveryAlgorithm) {
       EXPECT_EQ(summary.termination, Termination::kMaxevalReached);
     }
   }
+}
+
+// The summary's line names the best value as the caller describes it; unset, as "value <v>".
+TEST(NloptSearch, TheSummaryLineNamesTheBestValueAsTheCallerDescribesIt) {
+  SearchOptions options;
+  options.maxeval = 20;
+  const SearchSummary plain = NloptSearch(options).Minimize(ShiftedQuadratic, Box2d(), {0.0, 0.0});
+  EXPECT_NE(plain.message.find(fmt::format("; best value {} at [", plain.best_value)),
+            std::string::npos)
+      << plain.message;
+  options.describe_value = [](double v) { return fmt::format("height {:.3g} mm", 1e3 * v); };
+  const SearchSummary named = NloptSearch(options).Minimize(ShiftedQuadratic, Box2d(), {0.0, 0.0});
+  EXPECT_NE(named.message.find(fmt::format("; best height {:.3g} mm at [", 1e3 * named.best_value)),
+            std::string::npos)
+      << named.message;
 }
 
 TEST(NloptSearch, CobylaStopsOnAnActiveConstraint) {

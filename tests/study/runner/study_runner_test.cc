@@ -46,6 +46,25 @@ TEST(StudyRunner, OptimizeFindsTheMinimumAndStoresEveryEvaluation) {
   EXPECT_DOUBLE_EQ(best.objective, out.best_value);
 }
 
+// The search's line names the objective by its metric and unit, and a maximized objective by
+// its own value, not the negated one NLopt minimizes (the rib's stiffness is about 4.5e5 N/m).
+TEST(StudyRunner, TheSearchLineNamesTheObjectiveWithItsUnitAndSign) {
+  const std::string dir = TempDir("search-line");
+  const StudyOutcome out = RunText(R"({
+    "name": "rib-maximize", "kind": "optimize",
+    "test": {"name": "rib_tensile", "parameters": {"product": "TX190L"}},
+    "design": {"variables": [
+      {"name": "bond_normal_stiffness_factor", "lower": 0.5, "upper": 1.5, "initial": 1.0}]},
+    "search": {"algorithm": "LN_COBYLA", "maxeval": 3},
+    "objective": {"metric": "stiffness", "sense": "maximize"}
+  })", dir);
+  const std::size_t at = out.termination.find("; best stiffness ");
+  ASSERT_NE(at, std::string::npos) << out.termination;
+  const double value = std::stod(out.termination.substr(at + 17));
+  EXPECT_GT(value, 1e5) << out.termination;
+  EXPECT_NE(out.termination.find(" N/m at ["), std::string::npos) << out.termination;
+}
+
 TEST(StudyRunner, RerunWithResumeRecomputesNothing) {
   const std::string dir = TempDir("rerun");
   const StudyOutcome first = RunText(kSphereOptimize, dir);
