@@ -65,15 +65,6 @@ std::string FrameRunKey(const EvaluationRecord& e) {
 
 namespace {
 
-void Write(const Chart& chart, const std::string& path, ReportFiles& files) {
-  try {
-    plots::WriteSvg(chart, path);
-  } catch (const std::runtime_error& e) {
-    throw StoreError(e.what());
-  }
-  files.files.push_back(path);
-}
-
 // The best design, the references, then the best screened ones: at most 6, each once.
 std::vector<NamedDesign> RutCases(const ResultStore& store, const StudySpec& spec) {
   std::vector<NamedDesign> cases;
@@ -144,7 +135,7 @@ void RutCurves(const ResultStore& store, const StudySpec& spec, const std::strin
   }
   chart.series.push_back(Series("dashed: without the geogrid", {}, {}, {0.3, 0.3, 0.3}, true, false, true));
   chart.series.push_back(Series("band: mean ± s.e. over the replicates", {}, {}, {0.6, 0.6, 0.6}, false));
-  Write(chart, dir + "/rut_vs_cycles.svg", files);
+  WriteChartFile(chart, dir + "/rut_vs_cycles.svg", files);
 }
 
 void PorosityProfile(const ResultStore& store, const StudySpec& spec, const std::string& dir,
@@ -194,7 +185,7 @@ void PorosityProfile(const ResultStore& store, const StudySpec& spec, const std:
     p.series.push_back(Series(fmt::format("geogrid (nominal, top of lift {:.0f}: {:.0f} mm)", lift, level),
                               {lo, hi}, {level, level}, {0.3, 0.3, 0.3}, true, false, true));
   }
-  Write(p, dir + "/porosity_profile.svg", files);
+  WriteChartFile(p, dir + "/porosity_profile.svg", files);
 }
 
 // frames-KEY-seedS-CASE.h5 -> KEY, S, CASE; false for another name.

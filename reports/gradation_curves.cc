@@ -99,13 +99,7 @@ void WriteGradationCurves(const ResultStore& store, const StudySpec& spec,
         {1e3 * grid.rib_length, fmt::format("rib length {:.1f} mm", 1e3 * grid.rib_length),
          {0.35, 0.35, 0.35}, false});
   }
-  const std::string path = directory + "/gradation_curves.svg";
-  try {
-    plots::WriteSvg(chart, path);
-  } catch (const std::exception& ex) {
-    throw StoreError(ex.what());
-  }
-  files.files.push_back(path);
+  WriteChartFile(chart, directory + "/gradation_curves.svg", files);
 }
 
 }  // namespace interlock

@@ -39,15 +39,6 @@ std::string ShortPoint(const StudySpec& spec, const EvaluationRecord& e) {
   return text;
 }
 
-void Write(const Chart& chart, const std::string& path, ReportFiles& files) {
-  try {
-    plots::WriteSvg(chart, path);
-  } catch (const std::runtime_error& e) {
-    throw StoreError(e.what());
-  }
-  files.files.push_back(path);
-}
-
 std::string MetricOf(const StudySpec& spec) {
   if (spec.kind == StudyKind::kCalibrate) return spec.calibrate.metric;
   return spec.objective ? spec.objective->metric : "";
@@ -119,7 +110,7 @@ void Convergence(const ResultStore& store, const StudySpec& spec, const std::str
     chart.series.push_back(Series("target", {best.x.front(), best.x.back()}, {target, target},
                                   PaletteColor(7), true, false, true));
   }
-  Write(chart, dir + "/convergence.svg", files);
+  WriteChartFile(chart, dir + "/convergence.svg", files);
 }
 
 void DesignPoints(const ResultStore& store, const StudySpec& spec, const std::string& dir,
@@ -182,7 +173,7 @@ void RibPlots(const ResultStore& store, const StudySpec& spec, const std::string
                             {0.0, spec.calibrate.target * max_extension}, PaletteColor(7), true,
                             false, true});
   }
-  Write(chart, dir + "/force_extension.svg", files);
+  WriteChartFile(chart, dir + "/force_extension.svg", files);
 }
 
 void ReposePlots(const ResultStore& store, const StudySpec& spec, const std::string& dir,
@@ -213,7 +204,7 @@ void ReposePlots(const ResultStore& store, const StudySpec& spec, const std::str
                             {cy + slope * (x0 - cx), cy + slope * (x1 - cx)}, PaletteColor(1),
                             true, false, true});
   }
-  Write(chart, dir + "/heap_profile.svg", files);
+  WriteChartFile(chart, dir + "/heap_profile.svg", files);
 }
 
 }  // namespace

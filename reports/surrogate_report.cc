@@ -182,13 +182,7 @@ void WriteSlices(const StudySpec& spec, const SurrogateView& view, const Virtual
     rec.line = false;
     rec.markers = true;
     chart.series.push_back(rec);
-    const std::string path = directory + "/surrogate_slices_" + FileToken(v.name) + ".svg";
-    try {
-      plots::WriteSvg(chart, path);
-    } catch (const std::runtime_error& e) {
-      throw StoreError(e.what());
-    }
-    files.files.push_back(path);
+    WriteChartFile(chart, directory + "/surrogate_slices_" + FileToken(v.name) + ".svg", files);
   }
 }
 

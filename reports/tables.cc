@@ -1,7 +1,5 @@
 #include "reports/tables.h"
 
-#include "reports/calibration_report.h"
-
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -12,10 +10,12 @@
 #include <numeric>
 #include <set>
 
+#include "reports/calibration_report.h"
 #include "reports/cyclic_table.h"
 #include "reports/fidelity_check.h"
 #include "reports/html_report.h"
 #include "reports/optimization_report.h"
+#include "reports/plots/chart.h"
 #include "reports/record_stats.h"
 #include "reports/study_plots.h"
 #include "study/protocols/registry.h"  // the test's metric units (MetricInfos)
@@ -294,6 +294,15 @@ ReportFiles WriteReportTables(const ResultStore& store, const StudySpec* spec,
   if (spec) WriteStudyPlots(store, *spec, directory, result);
   WriteHtmlReport(store, spec, directory, result);
   return result;
+}
+
+void WriteChartFile(const plots::Chart& chart, const std::string& path, ReportFiles& files) {
+  try {
+    plots::WriteSvg(chart, path);
+  } catch (const std::runtime_error& e) {
+    throw StoreError(e.what());
+  }
+  files.files.push_back(path);
 }
 
 }  // namespace interlock

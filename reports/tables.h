@@ -15,6 +15,10 @@
 
 namespace interlock {
 
+namespace plots {
+struct Chart;
+}
+
 struct ReportFiles {
   std::string directory;
   std::vector<std::string> files;
@@ -28,5 +32,9 @@ struct ReportFiles {
 // each evaluation ran with comes from its record (its resolved options), not from `spec`.
 ReportFiles WriteReportTables(const ResultStore& store, const StudySpec* spec,
                               const std::string& directory);
+
+// Writes `chart` as the SVG file `path` and lists it in `files` (every plot of the report goes
+// through here). Throws StoreError when it cannot be written.
+void WriteChartFile(const plots::Chart& chart, const std::string& path, ReportFiles& files);
 
 }  // namespace interlock

@@ -219,14 +219,19 @@ Rgb Viridis(double t) {
 
 namespace {
 
+// An × of 8 px centred on (px, py), in the current colour.
+void DrawCross(cairo_t* cr, double px, double py, double line_width) {
+  cairo_set_line_width(cr, line_width);
+  cairo_move_to(cr, px - 4, py - 4);
+  cairo_line_to(cr, px + 4, py + 4);
+  cairo_move_to(cr, px - 4, py + 4);
+  cairo_line_to(cr, px + 4, py - 4);
+  cairo_stroke(cr);
+}
+
 void DrawMarker(cairo_t* cr, const Series& s, double px, double py) {
   if (s.cross) {
-    cairo_set_line_width(cr, 1.8);
-    cairo_move_to(cr, px - 4, py - 4);
-    cairo_line_to(cr, px + 4, py + 4);
-    cairo_move_to(cr, px - 4, py + 4);
-    cairo_line_to(cr, px + 4, py - 4);
-    cairo_stroke(cr);
+    DrawCross(cr, px, py, 1.8);
     return;
   }
   cairo_new_sub_path(cr);
@@ -408,12 +413,7 @@ void WriteScatterMatrixSvg(const std::vector<std::string>& names,
           cairo_fill(cr);
         } else {
           cairo_set_source_rgb(cr, 0.6, 0.6, 0.6);
-          cairo_set_line_width(cr, 1.5);
-          cairo_move_to(cr, px - 4, py - 4);
-          cairo_line_to(cr, px + 4, py + 4);
-          cairo_move_to(cr, px - 4, py + 4);
-          cairo_line_to(cr, px + 4, py - 4);
-          cairo_stroke(cr);
+          DrawCross(cr, px, py, 1.5);
         }
       }
       for (const ScatterMark& m : marks) {
