@@ -59,19 +59,10 @@ void PressDown(World& world, ClumpId plate, double down) {
   world.SetClumpAppliedForce(plate, Vec3{0.0, 0.0, -(down - weight)});
 }
 
-void Observe(const World& world, ClumpId plate, const InertialGauge& gauge, CycleRecord& r) {
-  const double force = world.clumps().contact_force[plate].z;
-  r.peak_force = std::max(r.peak_force, force);
-  if (force > 0.0) {
-    r.inertial_number_max =
-        std::max(r.inertial_number_max, gauge.At(world.clumps().velocity[plate].z, force));
-  }
-}
-
 }  // namespace
 
 std::string SeatPlate(World& world, ClumpId plate, const PlateTestOptions& o,
-                      const InertialGauge& gauge, double& first_contact, CycleRecord& r) {
+                      double& first_contact, CycleRecord& r) {
   PressDown(world, plate, o.seating_force);
   const double start = world.time();
   double contact_time = std::nan("");
@@ -79,7 +70,7 @@ std::string SeatPlate(World& world, ClumpId plate, const PlateTestOptions& o,
     // Single steps until the first contact (the rut's zero is read there), blocks after it.
     const RunStatus status = world.Run(std::isnan(first_contact) ? 1 : kPulseBlockSteps);
     if (!status.ok()) return "cycle 1 (seating): " + status.message;
-    Observe(world, plate, gauge, r);
+    r.peak_force = std::max(r.peak_force, world.clumps().contact_force[plate].z);
     if (std::isnan(first_contact)) {
       if (world.clumps().contact_force[plate].z > 0.0) {
         first_contact = world.clumps().position[plate].z;

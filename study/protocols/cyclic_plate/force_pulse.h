@@ -71,10 +71,10 @@ double MassMedianDiameter(const World& world, std::uint32_t group_mask);
 // The first cycle's start: the plate, put redrop_gap above the highest stone under it, is pressed
 // down by seating_force until it touches (`first_contact`: its centre height at the first step
 // with a contact force, the rut's zero) and then for pulse_duration more, so that it rests seated
-// when the first pulse begins. Returns "" or why it failed (no contact within max_cycle_time, or
-// the engine's message).
+// when the first pulse begins. Seating is placement, not loading: it adds no inertial number.
+// Returns "" or why it failed (no contact within max_cycle_time, or the engine's message).
 std::string SeatPlate(World& world, ClumpId plate, const PlateTestOptions& options,
-                      const InertialGauge& gauge, double& first_contact, CycleRecord& r);
+                      double& first_contact, CycleRecord& r);
 
 // One pulse from seating_force through stop_force and back (above), filling r's plate_height (at
 // T/2), peak_force, tracking_error, inertial_number_max, unloaded_height (at T) and

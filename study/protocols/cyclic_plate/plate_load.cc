@@ -287,7 +287,7 @@ PlateTestResult RunPlateTest(PreparedSpecimen& specimen, const PlateTestOptions&
         world.SetClumpPose(
             plate, {cx, cy, surface + options.redrop_gap + options.plate_pebble_radius}, flat);
         world.Prepare();
-        failure = SeatPlate(world, plate, options, gauge, first_contact, r);
+        failure = SeatPlate(world, plate, options, first_contact, r);
       }
       if (failure.empty()) failure = PulseCycle(world, plate, options, gauge, r);
       if (!failure.empty()) {
